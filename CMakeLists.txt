@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(aiw VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# No fused multiply-add contraction: the CPU reference must give the same bits on every x86-64 build.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+option(AIW_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(AIW_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# tinygltf (Debian's libtinygltf-dev ships only the header) and its stb dependencies.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
+
+file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/cpu/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp)
+add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
+target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+target_link_libraries(aiw_lib PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(aiw_lib PUBLIC GLM_FORCE_XYZW_ONLY AIW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB AIW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+add_executable(aiw ${AIW_APP_SOURCES})
+target_link_libraries(aiw PRIVATE aiw_lib CLI11::CLI11)
+
+if(AIW_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB AIW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(aiw_tests ${AIW_TEST_SOURCES})
+  target_link_libraries(aiw_tests PRIVATE aiw_lib Catch2::Catch2)
+  target_compile_definitions(aiw_tests PRIVATE
+    AIW_EXE="$<TARGET_FILE:aiw>"
+    AIW_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    AIW_VALIDATOR="${CMAKE_SOURCE_DIR}/tools/validate_gltf.js")
+  add_dependencies(aiw_tests aiw)
+  catch_discover_tests(aiw_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+if(AIW_BUILD_BENCHMARKS)
+  file(GLOB AIW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
+  if(AIW_BENCH_SOURCES)
+    add_executable(aiw_bench ${AIW_BENCH_SOURCES})
+    target_link_libraries(aiw_bench PRIVATE aiw_lib)
+  endif()
+endif()
