@@ -1,0 +1,98 @@
+// `aiw bind`: read a glTF (and an anatomy manifest), compute weights, write the glTF and a report.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace aiw {
+
+void add_bind_command(CLI::App& app, BindCommand& cmd) {
+  CLI::App* b = app.add_subcommand("bind", "compute skinning weights for a rigged glTF (.glb/.gltf)");
+  b->add_option("input", cmd.input, "the rigged character (.glb or .gltf)")->required()->check(CLI::ExistingFile);
+  b->add_option("-o,--output", cmd.output, "where to write the bound character (.glb or .gltf)")->required();
+  b->add_option("--anatomy", cmd.anatomy, "anatomy manifest (JSON): bone and muscle meshes and pass penalties (AIW)")
+      ->check(CLI::ExistingFile);
+  b->add_option("--resolution", cmd.options.resolution, "voxels along the longest axis of the skin")
+      ->default_val(256)
+      ->check(CLI::Range(8, 2048));
+  b->add_option("--alpha", cmd.options.weights.alpha, "bind smoothness alpha of Eq. 2, in [0, 1]")
+      ->default_val(cmd.options.weights.alpha)
+      ->check(CLI::Range(0.0, 1.0));
+  b->add_option("--max-influences", cmd.options.weights.max_influences,
+                "most joints per vertex (1-4 in JOINTS_0; 5-8 adds JOINTS_1)")
+      ->default_val(cmd.options.weights.max_influences)
+      ->check(CLI::Range(1, 8));
+  b->add_option("--prune", cmd.options.weights.prune, "drop weights below this share before keeping the largest")
+      ->default_val(cmd.options.weights.prune)
+      ->check(CLI::Range(0.0, 0.99));
+  b->add_option("--neighbors", cmd.options.neighbors, "voxel neighbourhood of the distance: 26 or 6")
+      ->default_val(26)
+      ->check(CLI::IsMember({6, 26}));
+  b->add_option("--include-joints", cmd.include_joints,
+                "joints to weight even if the rules would not (comma-separated globs, * and ?)")
+      ->delimiter(',');
+  b->add_option("--exclude-joints", cmd.exclude_joints, "joints never to weight (comma-separated globs)")
+      ->delimiter(',');
+  b->add_option("--threads", cmd.options.threads, "worker threads (0: all cores)")->default_val(0);
+  b->add_option("--report", cmd.report, "write a JSON report: grid, voxel counts, bones, stage timings, warnings");
+  b->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
+}
+
+static void check_output_path(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".glb" && ext != ".gltf")
+    fail(ErrorKind::Usage, "output " + path + " must end in .glb or .gltf");
+}
+
+int run_bind(const BindCommand& cmd) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_output_path(cmd.output);
+  Progress progress(!cmd.quiet);
+  BindOptions opt = cmd.options;
+  opt.joints.include = cmd.include_joints;
+  opt.joints.exclude = cmd.exclude_joints;
+
+  progress.stage("read " + cmd.input);
+  const GltfDocument doc = load_gltf(cmd.input);
+  progress.end();
+  Anatomy anatomy;
+  if (!cmd.anatomy.empty()) {
+    progress.stage("read anatomy " + cmd.anatomy);
+    anatomy = load_anatomy(cmd.anatomy, doc);
+    progress.end();
+  }
+  BindResult result = bind(doc, cmd.anatomy.empty() ? nullptr : &anatomy, opt, progress);
+
+  progress.stage("write " + cmd.output);
+  save_gltf(doc, result.influences, cmd.output);
+  progress.end();
+
+  std::vector<std::string> warnings = doc.warnings;
+  warnings.insert(warnings.end(), anatomy.warnings.begin(), anatomy.warnings.end());
+  warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
+  for (const auto& w : warnings) progress.note("warning: " + w);
+
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!cmd.report.empty()) {
+    nlohmann::json rep = result.report;
+    rep["aiw_report"] = 1;
+    rep["input"] = cmd.input;
+    rep["output"] = cmd.output;
+    if (!cmd.anatomy.empty()) rep["anatomy"] = cmd.anatomy;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const auto& [name, s] : progress.timings()) stages.push_back({{"stage", name}, {"seconds", s}});
+    rep["stages"] = stages;
+    rep["total_seconds"] = total;
+    rep["peak_memory_bytes"] = peak_resident_bytes();
+    rep["warnings"] = warnings;
+    write_file_atomically(cmd.report, rep.dump(2) + "\n");
+  }
+  progress.note("wrote " + cmd.output + " in " + std::to_string(int(total * 1000 + 0.5)) + " ms" +
+                (cmd.report.empty() ? "" : " (report: " + cmd.report + ")"));
+  return 0;
+}
+
+}  // namespace aiw

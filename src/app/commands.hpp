@@ -1,0 +1,29 @@
+// The subcommands of the aiw command line: their options (filled by CLI11) and what running them does.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline/bind.hpp"
+
+namespace aiw {
+
+struct BindCommand {
+  std::string input, output, anatomy, report;
+  BindOptions options;
+  std::vector<std::string> include_joints, exclude_joints;
+  bool quiet = false;
+};
+void add_bind_command(CLI::App& app, BindCommand& cmd);
+int run_bind(const BindCommand& cmd);
+
+struct CompareCommand {
+  std::string a, b, json;
+  int poses = 20;
+  double max_angle = 35.0;
+  unsigned seed = 1;
+};
+void add_compare_command(CLI::App& app, CompareCommand& cmd);
+int run_compare(const CompareCommand& cmd);
+
+}  // namespace aiw

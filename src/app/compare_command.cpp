@@ -1,0 +1,49 @@
+// `aiw compare A B`: how far two weight sets on the same mesh are apart (see pipeline/compare.hpp).
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "pipeline/compare.hpp"
+
+namespace aiw {
+
+void add_compare_command(CLI::App& app, CompareCommand& cmd) {
+  CLI::App* c = app.add_subcommand("compare", "score two weight sets on the same mesh (e.g. artist's against aiw's)");
+  c->add_option("a", cmd.a, "the reference (.glb/.gltf), e.g. the artist-weighted original")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("b", cmd.b, "the file to score, same mesh")->required()->check(CLI::ExistingFile);
+  c->add_option("--poses", cmd.poses, "random poses")->default_val(20)->check(CLI::Range(1, 10000));
+  c->add_option("--max-angle", cmd.max_angle, "largest joint rotation of a random pose, degrees")
+      ->default_val(35.0)
+      ->check(CLI::Range(0.0, 180.0));
+  c->add_option("--seed", cmd.seed, "random seed of the poses")->default_val(1);
+  c->add_option("--json", cmd.json, "also write the scores as JSON to this file");
+}
+
+int run_compare(const CompareCommand& cmd) {
+  const GltfDocument a = load_gltf(cmd.a);
+  const GltfDocument b = load_gltf(cmd.b);
+  CompareOptions o;
+  o.poses = cmd.poses;
+  o.max_angle_degrees = cmd.max_angle;
+  o.seed = cmd.seed;
+  const CompareResult r = compare_weights(a, b, o);
+  std::printf("vertices            %zu\n", r.vertices);
+  std::printf("deformation RMS     %.5f of the bounding-box diagonal (mean of %d poses)\n", r.deformation_rms, o.poses);
+  std::printf("deformation p99     %.5f\n", r.deformation_p99);
+  std::printf("weight difference   %.4f (1/2 sum |wa - wb| a vertex)\n", r.weight_difference);
+  std::printf("dominant joint      %.1f%% of vertices agree\n", 100.0 * r.dominant_agreement);
+  if (!cmd.json.empty()) {
+    nlohmann::json j = r.to_json();
+    j["a"] = cmd.a;
+    j["b"] = cmd.b;
+    j["poses"] = o.poses;
+    j["max_angle_degrees"] = o.max_angle_degrees;
+    j["seed"] = o.seed;
+    write_file_atomically(cmd.json, j.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace aiw

@@ -1,0 +1,36 @@
+// aiw: the command line. `aiw bind IN -o OUT [options]` computes skinning weights; `aiw compare A B`
+// scores two weight sets on the same mesh. Exit codes: 0 success, 2 usage, 3 bad input, 4 the bind
+// cannot be computed, 5 the output cannot be written, 70 internal error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"aiw: anatomy-inspired skinning weights (AIW) and geodesic voxel binding (GVB) for glTF characters"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "aiw 0.1.0");
+  aiw::BindCommand bind_cmd;
+  aiw::add_bind_command(app, bind_cmd);
+  aiw::CompareCommand compare_cmd;
+  aiw::add_compare_command(app, compare_cmd);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : int(aiw::ErrorKind::Usage);
+  }
+  try {
+    if (app.got_subcommand("bind")) return aiw::run_bind(bind_cmd);
+    if (app.got_subcommand("compare")) return aiw::run_compare(compare_cmd);
+  } catch (const aiw::Error& e) {
+    std::fprintf(stderr, "aiw: error: %s\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aiw: internal error: %s\n", e.what());
+    return int(aiw::ErrorKind::Internal);
+  }
+  return 0;
+}

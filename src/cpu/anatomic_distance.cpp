@@ -1,0 +1,122 @@
+// CPU reference for Eq. 1: Dijkstra over the traversable voxels in exact fixed point.
+#include "cpu/anatomic_distance.hpp"
+
+#include <cmath>
+#include <queue>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace aiw {
+
+const std::vector<NeighborOffset>& neighbor_offsets(int neighbors) {
+  static const std::vector<NeighborOffset> six = {
+      {{-1, 0, 0}, 0}, {{1, 0, 0}, 0}, {{0, -1, 0}, 0}, {{0, 1, 0}, 0}, {{0, 0, -1}, 0}, {{0, 0, 1}, 0}};
+  static const std::vector<NeighborOffset> twenty_six = [] {
+    std::vector<NeighborOffset> v;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) {
+          const int n = std::abs(x) + std::abs(y) + std::abs(z);
+          if (n > 0) v.push_back({{x, y, z}, n - 1});
+        }
+    return v;
+  }();
+  if (neighbors == 6) return six;
+  if (neighbors == 26) return twenty_six;
+  fail(ErrorKind::Usage, "neighbours must be 6 or 26, not " + std::to_string(neighbors));
+}
+
+TraversalGraph build_traversal_graph(const GridSpec& spec, const std::vector<VoxelClass>& cls,
+                                     const std::vector<uint64_t>& muscle_masks, MuscleClasses& classes) {
+  if (int64_t(cls.size()) != spec.count()) fail(ErrorKind::Internal, "voxel class grid has the wrong size");
+  if (!muscle_masks.empty() && muscle_masks.size() != cls.size())
+    fail(ErrorKind::Internal, "muscle mask grid has the wrong size");
+  TraversalGraph g;
+  g.spec = spec;
+  g.compact_of_voxel.assign(cls.size(), -1);
+  classes.masks.assign(1, 0);
+  std::vector<std::pair<uint64_t, uint16_t>> seen;  // small: the distinct masks found so far
+  for (int64_t i = 0; i < spec.count(); ++i) {
+    if (cls[i] == VoxelClass::Exterior) continue;
+    if (g.voxel_of_compact.size() >= size_t(INT32_MAX)) fail(ErrorKind::Bind, "too many traversable voxels");
+    g.compact_of_voxel[i] = int32_t(g.voxel_of_compact.size());
+    g.voxel_of_compact.push_back(i);
+    uint16_t c = 0;
+    const uint64_t m = muscle_masks.empty() ? 0 : muscle_masks[i];
+    if (m != 0) {
+      bool found = false;
+      for (const auto& [mask, idx] : seen)
+        if (mask == m) { c = idx; found = true; break; }
+      if (!found) {
+        if (classes.masks.size() >= 65535) fail(ErrorKind::Bind, "too many distinct muscle overlaps");
+        c = uint16_t(classes.masks.size());
+        classes.masks.push_back(m);
+        seen.push_back({m, c});
+      }
+    }
+    g.muscle_class.push_back(c);
+  }
+  return g;
+}
+
+uint32_t step_cost(int step_kind, double beta) {
+  static const double length[3] = {1.0, std::sqrt(2.0), std::sqrt(3.0)};
+  if (!std::isfinite(beta) || beta < 0) fail(ErrorKind::Input, "a pass penalty beta must be a finite number >= 0");
+  const double units = std::round(double(kDistanceUnits) * length[step_kind] * (1.0 + beta));
+  if (units >= double(kUnreached) / 4) fail(ErrorKind::Input, "a pass penalty beta of " + std::to_string(beta) +
+                                                                  " is too large for the fixed-point distance");
+  return uint32_t(units);
+}
+
+std::vector<std::array<uint32_t, 3>> class_step_costs(const MuscleClasses& classes,
+                                                      const std::vector<double>& beta_of_muscle) {
+  std::vector<std::array<uint32_t, 3>> out;
+  for (uint64_t mask : classes.masks) {
+    double beta = 0;
+    for (size_t m = 0; m < 64; ++m)
+      if (mask & (uint64_t(1) << m)) {
+        if (m >= beta_of_muscle.size()) fail(ErrorKind::Internal, "muscle index past the beta table");
+        beta = std::max(beta, beta_of_muscle[m]);
+      }
+    out.push_back({step_cost(0, beta), step_cost(1, beta), step_cost(2, beta)});
+  }
+  return out;
+}
+
+std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p) {
+  const TraversalGraph& g = *p.graph;
+  const auto& offs = neighbor_offsets(p.neighbors);
+  std::vector<uint32_t> dist(g.size(), kUnreached);
+  using Item = std::pair<uint32_t, uint32_t>;  // (distance, compact index)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (uint32_t s : p.sources) {
+    if (s >= g.size()) fail(ErrorKind::Internal, "source voxel index out of range");
+    if (dist[s] != 0) {
+      dist[s] = 0;
+      heap.push({0, s});
+    }
+  }
+  while (!heap.empty()) {
+    const auto [d, u] = heap.top();
+    heap.pop();
+    if (d != dist[u]) continue;  // stale entry
+    const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[u]);
+    for (const auto& o : offs) {
+      const glm::ivec3 n = c + o.offset;
+      if (!g.spec.contains(n)) continue;
+      const int32_t v = g.compact_of_voxel[g.spec.index(n.x, n.y, n.z)];
+      if (v < 0) continue;
+      const uint64_t nd = uint64_t(d) + p.class_costs[g.muscle_class[v]][o.kind];
+      if (nd >= kUnreached)
+        fail(ErrorKind::Bind, "an anatomic distance overflowed the 32-bit fixed point; lower the resolution or beta");
+      if (nd < dist[v]) {
+        dist[v] = uint32_t(nd);
+        heap.push({uint32_t(nd), uint32_t(v)});
+      }
+    }
+  }
+  return dist;
+}
+
+}  // namespace aiw

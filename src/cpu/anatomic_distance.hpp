@@ -1,0 +1,77 @@
+// The anatomic distance of the seed's Eq. 1, computed on the CPU by Dijkstra's algorithm.
+//
+//   d[n(u)] = d[u] + w + beta[i][m(n(u))] * w                                   (Eq. 1)
+//
+// METHOD.md fixes what the abstract leaves open: a step from a voxel to one of its 26 (or 6)
+// neighbours costs |offset| * w * (1 + beta[bone][muscle of the voxel entered]), with |offset| = 1,
+// sqrt 2 or sqrt 3. Distances are unsigned 32-bit fixed point, kDistanceUnits per voxel width; each
+// of the three step lengths times (1 + beta) is rounded once to units (step_cost), so every path
+// length is an exact integer sum and the shortest value is unique: the GPU relaxation has to equal
+// this reference exactly (==).
+//
+// The graph is the set of traversable voxels (Boundary or Interior, never Exterior). Voxels inside
+// other bones cost nothing extra. Where muscles overlap, a voxel carries the set of muscles that
+// contain it and the step into it costs the largest beta among them for the bone being solved.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/grid.hpp"
+
+namespace aiw {
+
+constexpr uint32_t kDistanceUnits = 4096;  // fixed-point units per voxel width
+constexpr uint32_t kUnreached = 0xFFFFFFFFu;
+
+// The traversable voxels of a grid, compacted, with the muscle class of each.
+struct TraversalGraph {
+  GridSpec spec;
+  std::vector<int32_t> compact_of_voxel;  // per grid voxel: compact index, or -1 when not traversable
+  std::vector<int64_t> voxel_of_compact;  // per compact index: grid voxel index
+  std::vector<uint16_t> muscle_class;     // per compact index: index into MuscleClasses::masks (0 = no muscle)
+
+  size_t size() const { return voxel_of_compact.size(); }
+};
+
+// The distinct sets of muscles that occur in the grid. masks[0] is always the empty set.
+struct MuscleClasses {
+  std::vector<uint64_t> masks;  // bit m set: muscle m contains the voxel
+};
+
+// Builds the graph from voxel classes. `muscle_masks`, if not empty, gives per grid voxel the bit set of
+// muscles containing it (at most 64 muscles). Fills `classes`.
+TraversalGraph build_traversal_graph(const GridSpec& spec, const std::vector<VoxelClass>& cls,
+                                     const std::vector<uint64_t>& muscle_masks, MuscleClasses& classes);
+
+// Step kinds: 0 = face (|offset| = 1), 1 = edge (sqrt 2), 2 = corner (sqrt 3).
+// round(kDistanceUnits * |offset| * (1 + beta)); throws aiw::Error(Input) for a negative or non-finite beta
+// and for a beta so large that one step would not fit 32 bits.
+uint32_t step_cost(int step_kind, double beta);
+
+// Costs of entering a voxel of each muscle class from each step kind, for one bone: the largest beta among
+// the class's muscles. beta_of_muscle[m] is beta[bone][m].
+std::vector<std::array<uint32_t, 3>> class_step_costs(const MuscleClasses& classes,
+                                                      const std::vector<double>& beta_of_muscle);
+
+// One source-to-all shortest path problem (one bone).
+struct DistanceProblem {
+  const TraversalGraph* graph = nullptr;
+  int neighbors = 26;                                // 26 or 6
+  std::vector<std::array<uint32_t, 3>> class_costs;  // per muscle class (see class_step_costs)
+  std::vector<uint32_t> sources;                     // compact indices, distance 0
+};
+
+// Dijkstra (binary heap) over the traversal graph: per compact voxel, the cheapest path length from any
+// source in fixed-point units, or kUnreached. Throws aiw::Error(Bind) if a distance would overflow 32 bits.
+std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& problem);
+
+// The 26 (or 6) neighbour offsets in a fixed order, with their step kinds.
+struct NeighborOffset {
+  glm::ivec3 offset;
+  int kind;
+};
+const std::vector<NeighborOffset>& neighbor_offsets(int neighbors);
+
+}  // namespace aiw

@@ -1,0 +1,103 @@
+// Voxelization of a triangle mesh on a GridSpec (METHOD.md, stage 1): the CPU reference.
+//
+// This file is the specification that the GPU voxelizer must match bit for bit. Every vertex is
+// snapped once, on the host, to the integer lattice of kLatticeUnits points per voxel width
+// (GridSpec::snap); from then on every decision is made in exact int64 arithmetic, with no
+// floating point, and every result is built only with OR and integer addition into the grid, so
+// it does not depend on the order of the triangles (a parallel version gives the same grid).
+//
+// Stage 1a, boundary (mark_boundary): a voxel is Boundary when its CLOSED box overlaps a triangle,
+// decided by the separating-axis test of Akenine-Möller, "Fast 3D triangle-box overlap testing"
+// (2001): the 3 box axes, the triangle normal and the 9 cross products edge × box axis. Touching
+// counts as overlap (a triangle lying in a voxel face marks the voxels on both sides), which is
+// what conservative rasterization means (Schwarz & Seidel 2010). Zero-area triangles still mark
+// the voxels that their segment or point touches (the 13 axes stay exact for them).
+//
+// Stage 1b, interior (interior_votes): a winding-number fill voted over three axes, robust to open
+// holes, overlapping parts, duplicated and inverted triangles (plain parity is not).
+//   For each axis a and each column of voxel centres parallel to a, every triangle whose
+//   projection onto the plane ⟂ a contains the column counts one crossing, signed s = ±1 by the
+//   triangle's orientation seen along +a (the sign of the a-component of its normal; triangles
+//   edge-on to a are skipped). Containment uses exact edge functions with a symbolic perturbation
+//   of the column centre, c + (ε, ε²) in the projected plane, so a column through an edge shared by
+//   two triangles is counted by exactly one of them and a column through a vertex is counted once.
+//   The crossing's coordinate along a is an exact rational (barycentric numerators / 2D area); it
+//   adds s to the first voxel whose centre lies strictly beyond it. W(k), the prefix sum along the
+//   column, is the winding number of the ray from −∞ up to voxel k's centre, and total − W(k) that
+//   of the ray from +∞. Along axis a a voxel is "inside" iff BOTH are nonzero:
+//       W(k) != 0  and  W(k) != total(column).
+//   A closed, consistently oriented mesh gives W = ±1 inside and 0 outside (total 0); an inverted
+//   mesh gives −1 for +1; duplicated triangles ±2; overlapping closed parts add up (nonzero in the
+//   union, if all are oriented the same way). A hole or a flipped triangle fools only the rays
+//   that pass through it, and only on one side, so that axis calls the voxel outside and the other
+//   two axes outvote it: a voxel is Interior when at least 2 of the 3 axes call it inside.
+//
+// Integer bounds (why int64 is enough). The grid spans at most (kMaxResolution + 2*kGridMargin)
+// = 2052 voxels, so grid lattice coordinates lie in [0, 2052*64] ⊂ [0, 2^18). snap_triangles
+// accepts vertices with |coordinate| <= kLatticeLimit = 2^19 (the mesh may stick out of the grid)
+// and throws otherwise. Then: edges < 2^20; triangle normals (cross products) < 2^41; a normal
+// dotted with a vertex < 3·2^60, with a box corner < 2^61, and their differences < 5·2^60 < 2^63;
+// edge × axis projections < 2^41; the 2D area A and edge functions < 2^41; the crossing numerator
+// Σ λ_i a_i <= A·2^19 < 2^60. Per-column winding sums are int32 (at most one crossing per
+// triangle). mark_boundary and interior_votes check the vertex bound on entry.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/mesh.hpp"
+
+namespace aiw {
+
+// Largest |lattice coordinate| a vertex may have (see the bounds above).
+constexpr int64_t kLatticeLimit = int64_t(1) << 19;
+static_assert((kMaxResolution + 2 * kGridMargin + 1) * kLatticeUnits < (int64_t(1) << 18),
+              "the grid must fit in [0, 2^18) lattice units for the int64 bounds of voxelize.hpp");
+
+// A triangle with its vertices on the lattice: lattice point L is at origin + L/kLatticeUnits*width.
+struct LatticeTriangle {
+  glm::i64vec3 v[3];
+};
+
+// Integer division rounding toward −∞ (b > 0). C++ and GLSL `/` truncate toward zero, so the GPU
+// version must use the same helper to land on the same voxel for negative numerators.
+constexpr int64_t floor_div(int64_t a, int64_t b) { return a / b - ((a % b != 0 && a < 0) ? 1 : 0); }
+constexpr int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
+
+// Throws Error(Internal) unless every coordinate of every triangle is within ±kLatticeLimit (the
+// precondition of mark_boundary and interior_votes; snap_triangles guarantees it).
+void check_lattice_bounds(const std::vector<LatticeTriangle>& triangles);
+
+// Snaps every triangle of `mesh` to the lattice of `grid`, in the mesh's order. Drops triangles
+// whose three indices are not distinct (they name no surface); keeps zero-area ones. Throws
+// Error(Input) for an index past the vertices or a vertex more than kLatticeLimit lattice units
+// from the grid origin (a mesh far outside the skin).
+std::vector<LatticeTriangle> snap_triangles(const GridSpec& grid, const TriMesh& mesh);
+
+// Stage 1a: sets flags[i] = 1 for every voxel whose closed box overlaps a triangle (the SAT test
+// above; touching counts). Never clears a flag, so several meshes can be ORed into one grid.
+// `flags` is zero-filled to grid.count() when empty and must otherwise have that size.
+void mark_boundary(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
+                   std::vector<uint8_t>& flags, const std::function<void(double)>& progress = {});
+
+// Stage 1b: for every voxel, the number of axes (0..3) whose two rays both see a nonzero winding
+// at the voxel centre (the rule above). Size grid.count().
+std::vector<uint8_t> interior_votes(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
+                                    const std::function<void(double)>& progress = {});
+
+// Whether the crossing-count rule calls a voxel with `votes` axes Interior (votes >= 2).
+constexpr bool interior_by_votes(uint8_t votes) { return votes >= 2; }
+
+// Classifies every voxel of `grid` against the skin: Boundary where mark_boundary hits, else
+// Interior where interior_by_votes, else Exterior. Size grid.count(). `progress`, when given, is
+// called with a fraction in [0, 1] every few percent of the work (and with 1 at the end).
+std::vector<VoxelClass> voxelize_skin(const GridSpec& grid, const TriMesh& skin,
+                                      const std::function<void(double)>& progress = {});
+
+// Occupancy of a closed (or nearly closed) mesh such as a bone or a muscle on the skin's grid:
+// 1 where the mesh would classify the voxel Boundary or Interior, else 0. Size grid.count().
+std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh);
+
+}  // namespace aiw

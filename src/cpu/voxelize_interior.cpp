@@ -1,0 +1,177 @@
+// Stage 1b, interior votes (voxelize.hpp): signed crossing counts along columns of voxel centres,
+// per axis, in exact int64 lattice arithmetic; an axis votes "inside" where the winding number of
+// the ray from −∞ and of the ray from +∞ are both nonzero.
+//
+// For axis a the projected plane has coordinates (u, w) = (a+1, a+2) mod 3, so the projected signed
+// area of a triangle is the a-component of its normal (v1−v0)×(v2−v0). Voxel centres are at lattice
+// 64i + 32. To bound memory, an axis is processed in bands of rows along a "band axis" ≠ a; every
+// band loops over all triangles and keeps the columns inside it. Crossings are only ever added, so
+// neither the band split nor the triangle order changes the result.
+#include <algorithm>
+
+#include "cpu/voxelize.hpp"
+
+namespace aiw {
+
+namespace {
+
+constexpr int64_t W = kLatticeUnits;        // voxel width in lattice units
+constexpr int64_t kHalf = kLatticeUnits / 2;  // voxel centre offset
+constexpr size_t kBandBytes = size_t(64) << 20;  // per-band winding buffer budget
+
+struct Point2 {
+  int64_t x, y;
+};
+
+int64_t cross2(const Point2& o, const Point2& a, const Point2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Whether the perturbed point c + (ε, ε²) lies strictly left of the directed edge p → q, given
+// e = cross2(p, q, c). On the edge's line (e == 0) the perturbation decides: for a shared edge,
+// traversed in opposite directions by its two counter-clockwise triangles, exactly one says yes.
+bool left_of_perturbed(int64_t e, const Point2& p, const Point2& q) {
+  if (e != 0) return e > 0;
+  const int64_t dx = q.x - p.x, dy = q.y - p.y;
+  if (dy != 0) return dy < 0;
+  return dx > 0;
+}
+
+// One triangle projected along axis a, counter-clockwise, with its heights along a.
+struct ProjectedTriangle {
+  Point2 p[3];
+  int64_t h[3];
+  int64_t area;  // > 0, twice the projected area
+  int sign;      // +1 when the triangle was counter-clockwise seen along +a, else −1
+};
+
+// Projects t along axis a; false when it is edge-on (zero projected area).
+bool project(const LatticeTriangle& t, int a, ProjectedTriangle& out) {
+  const int u = (a + 1) % 3, w = (a + 2) % 3;
+  for (int i = 0; i < 3; ++i) {
+    out.p[i] = {t.v[i][u], t.v[i][w]};
+    out.h[i] = t.v[i][a];
+  }
+  out.area = cross2(out.p[0], out.p[1], out.p[2]);
+  if (out.area == 0) return false;
+  out.sign = 1;
+  if (out.area < 0) {
+    std::swap(out.p[1], out.p[2]);
+    std::swap(out.h[1], out.h[2]);
+    out.area = -out.area;
+    out.sign = -1;
+  }
+  return true;
+}
+
+// If the column through c crosses the triangle (perturbed containment), the index of the first voxel
+// whose centre lies strictly beyond the crossing, i.e. the smallest k with 64k + 32 > num/area;
+// else false.
+bool crossing_voxel(const ProjectedTriangle& t, const Point2& c, int64_t& k) {
+  const int64_t l0 = cross2(t.p[1], t.p[2], c);  // barycentric numerators, l0 + l1 + l2 = area
+  const int64_t l1 = cross2(t.p[2], t.p[0], c);
+  const int64_t l2 = cross2(t.p[0], t.p[1], c);
+  if (!left_of_perturbed(l0, t.p[1], t.p[2]) || !left_of_perturbed(l1, t.p[2], t.p[0]) ||
+      !left_of_perturbed(l2, t.p[0], t.p[1]))
+    return false;
+  const int64_t num = l0 * t.h[0] + l1 * t.h[1] + l2 * t.h[2];  // crossing height = num / area
+  k = floor_div(num - kHalf * t.area, W * t.area) + 1;
+  return true;
+}
+
+// Column index range [lo, hi] whose centres 64i + 32 lie in [a, b], clamped to [0, dim).
+void centre_range(int64_t a, int64_t b, int64_t dim, int64_t& lo, int64_t& hi) {
+  lo = std::max<int64_t>(0, ceil_div(a - kHalf, W));
+  hi = std::min<int64_t>(dim - 1, floor_div(b - kHalf, W));
+}
+
+// The winding buffers of one band: rows [b0, b1) along the band axis, every voxel of them.
+struct Band {
+  int a, u, w, band_axis;
+  int64_t b0, b1;
+  glm::i64vec3 dims;            // the band's voxel dims (dims[band_axis] = b1 − b0)
+  std::vector<int32_t> delta;   // per voxel, band-local linear index
+  std::vector<int32_t> total;   // per column, indexed by column_of
+
+  int64_t local_index(const glm::i64vec3& c) const { return c.x + dims.x * (c.y + dims.y * c.z); }
+  // Columns are numbered by their two non-a coordinates, lower axis first.
+  int64_t column_of(const glm::i64vec3& c) const {
+    const int lo = a == 0 ? 1 : 0, hi = a == 2 ? 1 : 2;
+    return c[lo] + dims[lo] * c[hi];
+  }
+};
+
+// Adds one triangle's crossings to the columns of the band.
+void add_crossings(const GridSpec& grid, const LatticeTriangle& tri, Band& band) {
+  ProjectedTriangle t;
+  if (!project(tri, band.a, t)) return;
+  const int64_t min_u = std::min({t.p[0].x, t.p[1].x, t.p[2].x}), max_u = std::max({t.p[0].x, t.p[1].x, t.p[2].x});
+  const int64_t min_w = std::min({t.p[0].y, t.p[1].y, t.p[2].y}), max_w = std::max({t.p[0].y, t.p[1].y, t.p[2].y});
+  int64_t lo[3], hi[3];
+  centre_range(min_u, max_u, grid.dims[band.u], lo[band.u], hi[band.u]);
+  centre_range(min_w, max_w, grid.dims[band.w], lo[band.w], hi[band.w]);
+  lo[band.band_axis] = std::max(lo[band.band_axis], band.b0);
+  hi[band.band_axis] = std::min(hi[band.band_axis], band.b1 - 1);
+  const int64_t dim_a = grid.dims[band.a];
+  for (int64_t iw = lo[band.w]; iw <= hi[band.w]; ++iw)
+    for (int64_t iu = lo[band.u]; iu <= hi[band.u]; ++iu) {
+      int64_t k;
+      if (!crossing_voxel(t, {iu * W + kHalf, iw * W + kHalf}, k)) continue;
+      glm::i64vec3 local;
+      local[band.u] = iu;
+      local[band.w] = iw;
+      local[band.band_axis] -= band.b0;
+      local[band.a] = std::max<int64_t>(k, 0);
+      band.total[size_t(band.column_of(local))] += t.sign;
+      if (k < dim_a) band.delta[size_t(band.local_index(local))] += t.sign;
+    }
+}
+
+// Prefix-sums every column of the band (in memory order, a running sum per column) and adds the
+// axis's vote to every voxel where W != 0 and W != total.
+void vote_band(const GridSpec& grid, Band& band, std::vector<uint8_t>& votes) {
+  std::vector<int32_t> winding(band.total.size(), 0);
+  glm::i64vec3 c;
+  for (c.z = 0; c.z < band.dims.z; ++c.z)
+    for (c.y = 0; c.y < band.dims.y; ++c.y)
+      for (c.x = 0; c.x < band.dims.x; ++c.x) {
+        const size_t col = size_t(band.column_of(c));
+        const int32_t wnd = winding[col] += band.delta[size_t(band.local_index(c))];
+        if (wnd == 0 || wnd == band.total[col]) continue;
+        glm::i64vec3 g = c;
+        g[band.band_axis] += band.b0;
+        ++votes[size_t(grid.index(int(g.x), int(g.y), int(g.z)))];
+      }
+}
+
+}  // namespace
+
+std::vector<uint8_t> interior_votes(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
+                                    const std::function<void(double)>& progress) {
+  check_lattice_bounds(triangles);
+  std::vector<uint8_t> votes(size_t(grid.count()), 0);
+  const glm::i64vec3 dims(grid.dims);
+  for (int a = 0; a < 3; ++a) {
+    const int band_axis = a == 2 ? 1 : 2;
+    const int64_t row_voxels = grid.count() / dims[band_axis];
+    const int64_t rows_per_band = std::max<int64_t>(1, int64_t(kBandBytes / sizeof(int32_t)) / row_voxels);
+    for (int64_t b0 = 0; b0 < dims[band_axis]; b0 += rows_per_band) {
+      Band band{a, (a + 1) % 3, (a + 2) % 3, band_axis, b0, std::min(dims[band_axis], b0 + rows_per_band), dims, {}, {}};
+      band.dims[band_axis] = band.b1 - band.b0;
+      band.delta.assign(size_t(band.dims.x * band.dims.y * band.dims.z), 0);
+      band.total.assign(size_t(band.dims.x * band.dims.y * band.dims.z / band.dims[a]), 0);
+      const size_t report_every = std::max<size_t>(1, triangles.size() / 16);
+      for (size_t t = 0; t < triangles.size(); ++t) {
+        add_crossings(grid, triangles[t], band);
+        if (progress && (t + 1) % report_every == 0)
+          progress((a + (b0 + double(band.b1 - b0) * double(t + 1) / double(triangles.size())) /
+                            double(dims[band_axis])) / 3.0);
+      }
+      vote_band(grid, band, votes);
+      if (progress) progress((a + double(band.b1) / double(dims[band_axis])) / 3.0);
+    }
+  }
+  return votes;
+}
+
+}  // namespace aiw

@@ -1,0 +1,72 @@
+// Eq. 2 and the top-K selection on the CPU.
+#include "cpu/weights.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace aiw {
+
+double eq2_weight(double d, double alpha) {
+  if (!std::isfinite(d)) return 0.0;
+  d = std::max(d, kMinWeightDistance);
+  const double denom = (1.0 - alpha) * d + alpha * d * d;
+  const double w = 1.0 / denom;
+  return w * w;
+}
+
+static VertexWeights select_top(const double* row, int bones, const WeightOptions& o, std::vector<int>& order,
+                                std::vector<double>& w) {
+  w.assign(bones, 0.0);
+  double sum = 0;
+  for (int b = 0; b < bones; ++b) sum += (w[b] = eq2_weight(row[b], o.alpha));
+  VertexWeights out;
+  if (!(sum > 0)) return out;
+  order.clear();
+  for (int b = 0; b < bones; ++b)
+    if (w[b] > 0) order.push_back(b);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return w[a] != w[b] ? w[a] > w[b] : a < b; });
+  int keep = std::min<int>(int(order.size()), o.max_influences);
+  while (keep > 1 && w[order[keep - 1]] / sum < o.prune) --keep;
+  double kept = 0;
+  for (int k = 0; k < keep; ++k) kept += w[order[k]];
+  out.count = keep;
+  float others = 0;
+  for (int k = keep - 1; k >= 1; --k) {
+    out.bone[k] = uint16_t(order[k]);
+    out.weight[k] = float(w[order[k]] / kept);
+    others += out.weight[k];
+  }
+  out.bone[0] = uint16_t(order[0]);
+  out.weight[0] = 1.0f - others;  // the float sum is 1 up to one rounding
+  return out;
+}
+
+std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
+                                                  const WeightOptions& o) {
+  if (o.max_influences < 1 || o.max_influences > kWeightSlots)
+    fail(ErrorKind::Usage, "max influences must be 1..8, not " + std::to_string(o.max_influences));
+  if (!(o.alpha >= 0 && o.alpha <= 1)) fail(ErrorKind::Usage, "alpha must be in [0, 1]");
+  if (!(o.prune >= 0 && o.prune < 1)) fail(ErrorKind::Usage, "prune must be in [0, 1)");
+  if (bones <= 0) fail(ErrorKind::Bind, "no bone can carry weight");
+  const size_t vertices = distances.size() / size_t(bones);
+  std::vector<VertexWeights> out(vertices);
+  std::vector<int> order;
+  std::vector<double> w;
+  std::vector<size_t> unreached;
+  for (size_t v = 0; v < vertices; ++v) {
+    out[v] = select_top(&distances[v * bones], bones, o, order, w);
+    if (out[v].count == 0) unreached.push_back(v);
+  }
+  if (!unreached.empty()) {
+    std::string list;
+    for (size_t i = 0; i < unreached.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(unreached[i]);
+    fail(ErrorKind::Bind, std::to_string(unreached.size()) + " vertices are reached by no bone (first: " + list +
+                              "); they lie in parts of the mesh that no weighted joint's bone touches");
+  }
+  return out;
+}
+
+}  // namespace aiw

@@ -1,0 +1,38 @@
+// Skinning weights from anatomic distances: the seed's Eq. 2 (after Dionne & de Lasa 2013),
+//
+//   w_ij = ( 1 / ((1 - alpha) d_ij + alpha d_ij^2) )^2,   alpha in [0, 1]              (Eq. 2)
+//
+// with d_ij in voxel widths (METHOD.md, stage 3), clamped below to kMinWeightDistance. Per vertex the
+// weights are normalised, weights under `prune` (relative, after normalising) are dropped, the
+// `max_influences` largest are kept (ties: lower bone index first) and renormalised to sum 1.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace aiw {
+
+constexpr double kMinWeightDistance = 0.05;  // voxel widths: d below this counts as this
+constexpr int kWeightSlots = 8;
+
+// Eq. 2 for one distance (voxel widths). Returns 0 for an infinite distance.
+double eq2_weight(double d, double alpha);
+
+struct WeightOptions {
+  double alpha = 0.7;
+  int max_influences = 4;  // 1..8
+  double prune = 0.05;     // relative threshold, 0 keeps everything
+};
+
+struct VertexWeights {
+  int count = 0;                              // influences used, 1..max_influences
+  std::array<uint16_t, kWeightSlots> bone{};  // bone indices, largest weight first
+  std::array<float, kWeightSlots> weight{};   // sum exactly 1 in float arithmetic up to 1e-7
+};
+
+// distances: row-major vertices x bones, in voxel widths, +inf where a bone does not reach the vertex.
+// Throws aiw::Error(Bind) listing the first vertices that no bone reaches.
+std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
+                                                  const WeightOptions& options);
+
+}  // namespace aiw

@@ -1,0 +1,359 @@
+// Orchestrates one bind: per skin, voxelize, label, find sources, solve Eq. 1 per bone, apply Eq. 2.
+#include "pipeline/bind.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <mutex>
+#include <cmath>
+#include <map>
+#include <thread>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "cpu/anatomic_distance.hpp"
+#include "cpu/voxelize.hpp"
+#include "pipeline/sampling.hpp"
+#include "pipeline/sources.hpp"
+#include "rig/bind_pose.hpp"
+
+namespace aiw {
+namespace {
+
+// The skin's primitives merged, with vertices welded by exact position.
+struct WeldedSkin {
+  TriMesh mesh;                              // welded positions, triangles over them
+  std::vector<int> prims;                    // indices into doc.primitives
+  std::vector<std::vector<uint32_t>> remap;  // per prim: vertex -> welded vertex
+};
+
+struct Vec3Key {
+  uint32_t x, y, z;
+  bool operator==(const Vec3Key& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct Vec3KeyHash {
+  size_t operator()(const Vec3Key& k) const { return (size_t(k.x) * 73856093u) ^ (size_t(k.y) * 19349663u) ^ (size_t(k.z) * 83492791u); }
+};
+
+Vec3Key key_of(const glm::vec3& p) {
+  auto bits = [](float f) {
+    if (f == 0.0f) f = 0.0f;  // -0 == +0
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    return u;
+  };
+  return {bits(p.x), bits(p.y), bits(p.z)};
+}
+
+WeldedSkin weld_skin(const GltfDocument& doc, int skin) {
+  WeldedSkin w;
+  std::unordered_map<Vec3Key, uint32_t, Vec3KeyHash> index;
+  for (size_t i = 0; i < doc.primitives.size(); ++i) {
+    const SkinnedPrimitive& p = doc.primitives[i];
+    if (p.skin != skin) continue;
+    w.prims.push_back(int(i));
+    std::vector<uint32_t> map(p.positions.size());
+    for (size_t v = 0; v < p.positions.size(); ++v) {
+      auto [it, fresh] = index.try_emplace(key_of(p.positions[v]), uint32_t(w.mesh.positions.size()));
+      if (fresh) w.mesh.positions.push_back(p.positions[v]);
+      map[v] = it->second;
+    }
+    for (const auto& t : p.triangles) w.mesh.triangles.push_back({map[t.x], map[t.y], map[t.z]});
+    w.remap.push_back(std::move(map));
+  }
+  return w;
+}
+
+std::string mesh_name(const GltfDocument& doc, int mesh) {
+  const std::string& n = doc.model.meshes[mesh].name;
+  return "mesh " + std::to_string(mesh) + (n.empty() ? "" : " '" + n + "'");
+}
+
+bool inside_grid(const GridSpec& g, const TriMesh& m) {
+  const glm::dvec3 lo = m.bbox_min(), hi = m.bbox_max();
+  const glm::dvec3 top = g.origin + glm::dvec3(g.dims) * g.width;
+  return glm::all(glm::greaterThanEqual(lo, g.origin)) && glm::all(glm::lessThanEqual(hi, top));
+}
+
+// A bone of the solve: one weighted joint.
+struct SolveBone {
+  int joint = -1;
+  bool anatomic = false;
+  int anatomy_index = -1;
+  std::vector<uint32_t> sources;
+};
+
+// Runs fn(i) for i in [0, n) on `threads` workers.
+template <class Fn>
+void parallel_for(size_t n, int threads, Fn fn) {
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < n;) {
+        try {
+          fn(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy* anatomy, const BindOptions& opt,
+                         Progress& progress, std::vector<PrimitiveInfluences>& influences,
+                         std::vector<std::string>& warnings) {
+  const Skin& skin = doc.skins[skin_index];
+  const std::string skin_label = "skin " + std::to_string(skin_index) + (skin.name.empty() ? "" : " '" + skin.name + "'");
+  nlohmann::json rep;
+  rep["skin"] = skin_index;
+  rep["name"] = skin.name;
+  const int threads = opt.threads > 0 ? opt.threads : std::max(1, int(std::thread::hardware_concurrency()));
+
+  // Stage: weld and grid.
+  progress.stage(skin_label + ": weld vertices");
+  WeldedSkin welded = weld_skin(doc, skin_index);
+  check_mesh(welded.mesh, doc.path + " " + skin_label);
+  const GridSpec grid = make_grid(welded.mesh.bbox_min(), welded.mesh.bbox_max(), opt.resolution);
+  progress.end();
+  size_t input_vertices = 0;
+  for (int p : welded.prims) input_vertices += doc.primitives[p].positions.size();
+  rep["primitives"] = welded.prims.size();
+  rep["vertices"] = input_vertices;
+  rep["welded_vertices"] = welded.mesh.positions.size();
+  rep["triangles"] = welded.mesh.triangles.size();
+  rep["grid"] = {{"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
+                 {"voxel_width", grid.width},
+                 {"origin", {grid.origin.x, grid.origin.y, grid.origin.z}},
+                 {"resolution", opt.resolution}};
+
+  // Stage: voxelize the skin.
+  progress.stage(skin_label + ": voxelize skin at " + std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) +
+                 "x" + std::to_string(grid.dims.z));
+  const std::vector<VoxelClass> cls = voxelize_skin(grid, welded.mesh, [&](double f) { progress.update(f); });
+  progress.end();
+  size_t counts[3] = {0, 0, 0};
+  for (VoxelClass c : cls) ++counts[int(c)];
+  rep["voxels"] = {{"total", grid.count()}, {"exterior", counts[0]}, {"interior", counts[1]}, {"boundary", counts[2]}};
+
+  // Stage: anatomy labels (muscles as bit masks, bones as occupancies).
+  std::vector<uint64_t> muscle_masks;
+  std::vector<std::vector<uint8_t>> bone_occupancy;  // per anatomy bone of this skin
+  std::vector<int> anatomy_bones;                     // anatomy bone indices used by this skin
+  if (anatomy) {
+    progress.stage(skin_label + ": voxelize anatomy");
+    for (size_t b = 0; b < anatomy->bones.size(); ++b)
+      if (anatomy->bones[b].skin == skin_index) anatomy_bones.push_back(int(b));
+    if (anatomy->muscles.size() > 64)
+      fail(ErrorKind::Input, anatomy->path + ": " + std::to_string(anatomy->muscles.size()) +
+                                 " muscles; aiw supports at most 64 per manifest");
+    if (!anatomy_bones.empty() && !anatomy->muscles.empty()) muscle_masks.assign(cls.size(), 0);
+    nlohmann::json mus = nlohmann::json::array();
+    for (size_t m = 0; m < anatomy->muscles.size() && !anatomy_bones.empty(); ++m) {
+      const AnatomyMuscle& mu = anatomy->muscles[m];
+      if (!inside_grid(grid, mu.mesh))
+        fail(ErrorKind::Input, anatomy->path + ": muscle '" + mu.name + "' (" + mu.source +
+                                   ") reaches outside the skin's bounding box; check the manifest's units and transform");
+      const std::vector<uint8_t> occ = voxelize_occupancy(grid, mu.mesh);
+      size_t n = 0;
+      for (size_t i = 0; i < occ.size(); ++i)
+        if (occ[i] && cls[i] != VoxelClass::Exterior) muscle_masks[i] |= uint64_t(1) << m, ++n;
+      mus.push_back({{"name", mu.name}, {"voxels", n}});
+      progress.update(double(m + 1) / double(anatomy->muscles.size() + anatomy_bones.size()));
+    }
+    for (int b : anatomy_bones) {
+      const AnatomyBone& bo = anatomy->bones[b];
+      if (!inside_grid(grid, bo.mesh))
+        fail(ErrorKind::Input, anatomy->path + ": bone '" + bo.name + "' (" + bo.source +
+                                   ") lies outside the skin's bounding box; check the manifest's units and transform");
+      bone_occupancy.push_back(voxelize_occupancy(grid, bo.mesh));
+      size_t total = 0, inside = 0;
+      for (size_t i = 0; i < cls.size(); ++i)
+        if (bone_occupancy.back()[i]) ++total, inside += cls[i] != VoxelClass::Exterior;
+      if (total == 0 || 2 * inside < total)
+        fail(ErrorKind::Input, anatomy->path + ": bone '" + bo.name + "' (" + bo.source + ") lies outside the skin (" +
+                                   std::to_string(inside) + " of its " + std::to_string(total) +
+                                   " voxels are inside); check the manifest's units and transform");
+    }
+    rep["muscles"] = mus;
+    progress.end();
+  }
+
+  // Stage: traversal graph.
+  progress.stage(skin_label + ": build voxel graph");
+  MuscleClasses classes;
+  const TraversalGraph graph = build_traversal_graph(grid, cls, muscle_masks, classes);
+  progress.end();
+  rep["voxels"]["traversable"] = graph.size();
+  rep["muscle_classes"] = classes.masks.size();
+  if (graph.size() == 0) fail(ErrorKind::Bind, doc.path + " " + skin_label + ": the skin has no voxels");
+
+  // Stage: bones.
+  progress.stage(skin_label + ": bones from the skeleton");
+  std::vector<std::string> skin_warnings;
+  const double diag = glm::length(welded.mesh.bbox_max() - welded.mesh.bbox_min());
+  const BindPose pose = joint_bind_positions(skin, diag, skin_warnings);
+  auto inside = [&](const glm::dvec3& p) {
+    const glm::ivec3 c = grid.voxel_of(p);
+    return grid.contains(c) && graph.compact_of_voxel[grid.index(c.x, c.y, c.z)] >= 0;
+  };
+  const double grid_diag = glm::length(glm::dvec3(grid.dims)) * grid.width;
+  SkeletonBones sk = build_bones(skin, pose.position, opt.joints, inside, grid.width / 4, grid_diag);
+  std::map<int, int> anatomy_of_joint;
+  for (int b : anatomy_bones) anatomy_of_joint[anatomy->bones[b].joint_index] = b;
+  std::vector<SolveBone> bones;
+  nlohmann::json jointsj = nlohmann::json::array();
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    nlohmann::json jj = {{"joint", j}, {"name", skin.joints[j].name}};
+    const auto a = anatomy_of_joint.find(int(j));
+    SolveBone sb;
+    sb.joint = int(j);
+    if (a != anatomy_of_joint.end()) {
+      sb.anatomic = true;
+      sb.anatomy_index = a->second;
+      const size_t k = std::find(anatomy_bones.begin(), anatomy_bones.end(), a->second) - anatomy_bones.begin();
+      sb.sources = occupancy_sources(graph, bone_occupancy[k]);
+      jj["role"] = "anatomy bone";
+      jj["anatomy_bone"] = anatomy->bones[a->second].name;
+    } else {
+      jj["role"] = joint_role_name(sk.role[j]);
+      if (sk.role[j] != JointRole::Bone) {
+        jointsj.push_back(jj);
+        continue;
+      }
+      sb.sources = segment_sources(graph, sk.segments[j]);
+    }
+    jj["sources"] = sb.sources.size();
+    if (sb.sources.empty()) {
+      skin_warnings.push_back(skin_label + ": joint '" + skin.joints[j].name +
+                              "' has no traversable voxel on its bone, so it gets no weight (it lies outside the "
+                              "skinned mesh)");
+      jj["role"] = "no voxel in the skin";
+    } else {
+      bones.push_back(std::move(sb));
+    }
+    jointsj.push_back(jj);
+  }
+  if (!pose.repaired.empty()) {
+    nlohmann::json r = nlohmann::json::array();
+    for (int j : pose.repaired) r.push_back(skin.joints[j].name);
+    rep["repaired_inverse_bind_matrices"] = r;
+  }
+  progress.end();
+  if (bones.empty())
+    fail(ErrorKind::Bind, doc.path + " " + skin_label +
+                              ": no joint can carry weight (every joint is an end marker, an IK target, excluded, or "
+                              "outside the skin); check --include-joints/--exclude-joints");
+
+  // Stage: where each welded vertex reads its distances.
+  progress.stage(skin_label + ": sample voxels of the vertices");
+  uint32_t ncomp = 0;
+  const std::vector<uint32_t> comp = connected_components(graph, opt.neighbors, ncomp);
+  std::vector<bool> sourced(ncomp, false);
+  for (const auto& b : bones)
+    for (uint32_t s : b.sources) sourced[comp[s]] = true;
+  size_t moved = 0;
+  const std::vector<int32_t> sample = sample_voxels(graph, welded.mesh.positions, comp, sourced, moved);
+  progress.end();
+  rep["components"] = ncomp;
+  rep["vertices_sampled_elsewhere"] = moved;
+  if (moved > 0)
+    skin_warnings.push_back(skin_label + ": " + std::to_string(moved) +
+                            " vertices lie in no voxel reached by a bone (separate islands or loose vertices); they "
+                            "take the distances of the nearest reached voxel");
+
+  // Stage: anatomic distance per bone (Eq. 1), sampled at the vertices.
+  progress.stage(skin_label + ": anatomic distance for " + std::to_string(bones.size()) + " bones (" +
+                 std::to_string(graph.size()) + " voxels, " + std::to_string(opt.neighbors) + " neighbours)");
+  const size_t nv = welded.mesh.positions.size(), nb = bones.size();
+  std::vector<double> dist(nv * nb, std::numeric_limits<double>::infinity());
+  std::vector<size_t> reached(nb, 0);
+  std::atomic<size_t> finished{0};
+  parallel_for(nb, threads, [&](size_t b) {
+    DistanceProblem prob;
+    prob.graph = &graph;
+    prob.neighbors = opt.neighbors;
+    std::vector<double> beta_row(anatomy ? anatomy->muscles.size() : 0, 0.0);
+    if (bones[b].anatomic) beta_row = anatomy->beta[bones[b].anatomy_index];
+    prob.class_costs = class_step_costs(classes, beta_row);
+    prob.sources = bones[b].sources;
+    const std::vector<uint32_t> d = anatomic_distance_dijkstra(prob);
+    reached[b] = size_t(std::count_if(d.begin(), d.end(), [](uint32_t x) { return x != kUnreached; }));
+    for (size_t v = 0; v < nv; ++v) {
+      if (sample[v] < 0 || d[sample[v]] == kUnreached) continue;
+      const glm::dvec3 centre = grid.center(grid.coord(graph.voxel_of_compact[sample[v]]));
+      dist[v * nb + b] = double(d[sample[v]]) / kDistanceUnits +
+                         glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
+    }
+    progress.update(double(++finished) / double(nb));
+  });
+  progress.end();
+
+  // Stage: weights (Eq. 2) and scatter to the primitives.
+  progress.stage(skin_label + ": weights");
+  const std::vector<VertexWeights> vw = weights_from_distances(dist, int(nb), opt.weights);
+  const int k = opt.weights.max_influences > 4 ? 8 : 4;
+  std::vector<size_t> per_bone_vertices(nb, 0);
+  for (const auto& w : vw)
+    for (int i = 0; i < w.count; ++i) ++per_bone_vertices[w.bone[i]];
+  for (size_t pi = 0; pi < welded.prims.size(); ++pi) {
+    PrimitiveInfluences& out = influences[welded.prims[pi]];
+    out.k = k;
+    const auto& map = welded.remap[pi];
+    out.joints.assign(map.size(), {});
+    out.weights.assign(map.size(), {});
+    for (size_t v = 0; v < map.size(); ++v) {
+      const VertexWeights& w = vw[map[v]];
+      for (int i = 0; i < w.count; ++i) {
+        out.joints[v][i] = uint16_t(bones[w.bone[i]].joint);
+        out.weights[v][i] = w.weight[i];
+      }
+    }
+  }
+  progress.end();
+
+  nlohmann::json bj = nlohmann::json::array();
+  for (size_t b = 0; b < nb; ++b)
+    bj.push_back({{"joint", bones[b].joint},
+                  {"name", skin.joints[bones[b].joint].name},
+                  {"sources", bones[b].sources.size()},
+                  {"reached_voxels", reached[b]},
+                  {"weighted_vertices", per_bone_vertices[b]},
+                  {"mode", bones[b].anatomic ? "AIW" : "GVB"}});
+  rep["joints"] = jointsj;
+  rep["bones"] = bj;
+  rep["warnings"] = skin_warnings;
+  warnings.insert(warnings.end(), skin_warnings.begin(), skin_warnings.end());
+  return rep;
+}
+
+}  // namespace
+
+BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& opt, Progress& progress) {
+  if (opt.neighbors != 6 && opt.neighbors != 26) fail(ErrorKind::Usage, "--neighbors must be 6 or 26");
+  BindResult result;
+  result.influences.resize(doc.primitives.size());
+  nlohmann::json skins = nlohmann::json::array();
+  for (size_t s = 0; s < doc.skins.size(); ++s) {
+    const bool used = std::any_of(doc.primitives.begin(), doc.primitives.end(),
+                                  [&](const SkinnedPrimitive& p) { return p.skin == int(s); });
+    if (!used) continue;
+    skins.push_back(bind_skin(doc, int(s), anatomy, opt, progress, result.influences, result.warnings));
+  }
+  result.report["skins"] = skins;
+  result.report["mode"] = anatomy ? "AIW" : "GVB";
+  result.report["options"] = {{"resolution", opt.resolution},
+                              {"neighbors", opt.neighbors},
+                              {"alpha", opt.weights.alpha},
+                              {"max_influences", opt.weights.max_influences},
+                              {"prune", opt.weights.prune},
+                              {"device", "cpu"}};
+  return result;
+}
+
+}  // namespace aiw

@@ -1,0 +1,39 @@
+// The whole bind on the CPU reference path: glTF skin (+ optional anatomy) -> voxels -> anatomic distance
+// per bone (Eq. 1) -> weights (Eq. 2) -> new influences per primitive, plus a machine-readable report.
+//
+// Each glTF skin is bound on its own: the primitives it deforms are voxelized together on one grid,
+// vertices with identical positions (seams, unwelded soups such as Fox) are welded so that they read
+// the same voxel and get identical weights, and the result is scattered back to the input's vertex
+// order. Joints with an anatomy bone (AIW) take that bone mesh's voxels as sources; every other weighted
+// joint takes the voxels its GVB segments cross.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/progress.hpp"
+#include "cpu/weights.hpp"
+#include "io/anatomy_manifest.hpp"
+#include "io/gltf_io.hpp"
+#include "rig/bones.hpp"
+
+namespace aiw {
+
+struct BindOptions {
+  int resolution = 256;  // voxels along the longest axis of a skin's bounding box
+  int neighbors = 26;    // 26 or 6
+  WeightOptions weights;
+  JointRules joints;
+  int threads = 0;  // 0: one per hardware thread
+};
+
+struct BindResult {
+  std::vector<PrimitiveInfluences> influences;  // same order as GltfDocument::primitives
+  nlohmann::json report;                        // grid, voxel counts, bones, timings, warnings
+  std::vector<std::string> warnings;
+};
+
+// Throws aiw::Error (Input for inconsistent anatomy, Bind when no bone reaches the skin, Usage for bad options).
+BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& options, Progress& progress);
+
+}  // namespace aiw

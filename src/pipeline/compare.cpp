@@ -1,0 +1,138 @@
+#include "pipeline/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <functional>
+#include <glm/gtc/quaternion.hpp>
+#include <random>
+
+#include "core/error.hpp"
+#include "cpu/lbs.hpp"
+#include "rig/bind_pose.hpp"
+
+namespace aiw {
+
+nlohmann::json CompareResult::to_json() const {
+  return {{"vertices", vertices},
+          {"deformation_rms", deformation_rms},
+          {"deformation_p99", deformation_p99},
+          {"weight_difference", weight_difference},
+          {"dominant_agreement", dominant_agreement}};
+}
+
+// Skin matrices of one random pose: every joint's bind-local transform followed by a random rotation.
+static std::vector<glm::dmat4> random_pose(const Skin& skin, const BindPose& bind, std::mt19937& rng,
+                                           double max_angle) {
+  const size_t n = skin.joints.size();
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<glm::dmat4> posed(n), out(n);
+  std::vector<bool> done(n, false);
+  std::vector<glm::dmat4> rot(n);
+  for (size_t j = 0; j < n; ++j) {
+    glm::dvec3 axis;
+    do axis = {u(rng), u(rng), u(rng)};
+    while (glm::length(axis) < 1e-3 || glm::length(axis) > 1.0);
+    const double angle = glm::radians(max_angle) * u(rng);
+    rot[j] = glm::dmat4(glm::mat3_cast(glm::angleAxis(angle, glm::normalize(axis))));
+  }
+  // joints are not guaranteed to be listed parents first: resolve recursively
+  std::function<const glm::dmat4&(size_t)> world = [&](size_t j) -> const glm::dmat4& {
+    if (!done[j]) {
+      const int p = skin.joints[j].parent;
+      if (p < 0) posed[j] = bind.bind_world[j] * rot[j];
+      else posed[j] = world(size_t(p)) * (glm::inverse(bind.bind_world[p]) * bind.bind_world[j]) * rot[j];
+      done[j] = true;
+    }
+    return posed[j];
+  };
+  for (size_t j = 0; j < n; ++j) out[j] = world(j) * glm::inverse(bind.bind_world[j]);
+  return out;
+}
+
+CompareResult compare_weights(const GltfDocument& a, const GltfDocument& b, const CompareOptions& o) {
+  if (a.primitives.size() != b.primitives.size())
+    fail(ErrorKind::Input, a.path + " and " + b.path + " do not have the same skinned primitives (" +
+                               std::to_string(a.primitives.size()) + " against " +
+                               std::to_string(b.primitives.size()) + ")");
+  for (size_t i = 0; i < a.primitives.size(); ++i) {
+    const auto& pa = a.primitives[i];
+    const auto& pb = b.primitives[i];
+    if (pa.positions.size() != pb.positions.size() || pa.skin != pb.skin)
+      fail(ErrorKind::Input, a.path + " and " + b.path + ": skinned primitive " + std::to_string(i) + " (mesh " +
+                                 std::to_string(pa.mesh) + ") differs in vertex count or skin");
+    if (pa.original_influences == 0 || pb.original_influences == 0)
+      fail(ErrorKind::Input, (pa.original_influences == 0 ? a.path : b.path) + ": mesh " + std::to_string(pa.mesh) +
+                                 " has no weights to compare");
+  }
+  CompareResult r;
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& p : a.primitives)
+    for (const auto& v : p.positions) lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
+  const double diag = glm::length(hi - lo);
+  if (!(diag > 0)) fail(ErrorKind::Input, a.path + ": the skinned mesh has zero extent");
+
+  double wdiff = 0;
+  size_t agree = 0;
+  for (size_t i = 0; i < a.primitives.size(); ++i) {
+    const auto& pa = a.primitives[i];
+    const auto& pb = b.primitives[i];
+    for (size_t v = 0; v < pa.positions.size(); ++v) {
+      std::map<int, double> wa, wb;
+      for (int k = 0; k < 8; ++k) {
+        if (pa.original_weights[v][k] != 0) wa[pa.original_joints[v][k]] += pa.original_weights[v][k];
+        if (pb.original_weights[v][k] != 0) wb[pb.original_joints[v][k]] += pb.original_weights[v][k];
+      }
+      double d = 0;
+      for (const auto& [j, w] : wa) d += std::abs(w - (wb.count(j) ? wb[j] : 0.0));
+      for (const auto& [j, w] : wb)
+        if (!wa.count(j)) d += w;
+      wdiff += 0.5 * d;
+      auto top = [](const std::map<int, double>& m) {
+        int best = -1;
+        double bw = -1;
+        for (const auto& [j, w] : m)
+          if (w > bw) bw = w, best = j;
+        return best;
+      };
+      agree += top(wa) == top(wb);
+      ++r.vertices;
+    }
+  }
+  r.weight_difference = wdiff / double(std::max<size_t>(1, r.vertices));
+  r.dominant_agreement = double(agree) / double(std::max<size_t>(1, r.vertices));
+
+  std::vector<std::string> warnings;
+  std::vector<BindPose> bind;
+  for (const auto& s : a.skins) bind.push_back(joint_bind_positions(s, diag, warnings));
+  std::mt19937 rng(o.seed);
+  double rms_sum = 0, p99_sum = 0;
+  for (int pose = 0; pose < o.poses; ++pose) {
+    std::vector<std::vector<glm::dmat4>> mats;
+    for (size_t s = 0; s < a.skins.size(); ++s) mats.push_back(random_pose(a.skins[s], bind[s], rng, o.max_angle_degrees));
+    std::vector<double> dists;
+    double sq = 0;
+    for (size_t i = 0; i < a.primitives.size(); ++i) {
+      const auto& pa = a.primitives[i];
+      const auto& pb = b.primitives[i];
+      const auto va = skin_positions(pa.positions, pa.original_joints, pa.original_weights, mats[pa.skin]);
+      const auto vb = skin_positions(pb.positions, pb.original_joints, pb.original_weights, mats[pa.skin]);
+      for (size_t v = 0; v < va.size(); ++v) {
+        const double d = glm::length(glm::dvec3(va[v]) - glm::dvec3(vb[v])) / diag;
+        dists.push_back(d);
+        sq += d * d;
+      }
+    }
+    rms_sum += std::sqrt(sq / double(std::max<size_t>(1, dists.size())));
+    if (!dists.empty()) {
+      const size_t k = std::min(dists.size() - 1, size_t(std::ceil(0.99 * double(dists.size()))) - 1);
+      std::nth_element(dists.begin(), dists.begin() + long(k), dists.end());
+      p99_sum += dists[k];
+    }
+  }
+  r.deformation_rms = rms_sum / std::max(1, o.poses);
+  r.deformation_p99 = p99_sum / std::max(1, o.poses);
+  return r;
+}
+
+}  // namespace aiw

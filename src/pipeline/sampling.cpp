@@ -1,0 +1,78 @@
+#include "pipeline/sampling.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace aiw {
+
+std::vector<uint32_t> connected_components(const TraversalGraph& g, int neighbors, uint32_t& count) {
+  const auto& offs = neighbor_offsets(neighbors);
+  std::vector<uint32_t> label(g.size(), UINT32_MAX);
+  std::vector<uint32_t> stack;
+  count = 0;
+  for (uint32_t s = 0; s < g.size(); ++s) {
+    if (label[s] != UINT32_MAX) continue;
+    label[s] = count;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const uint32_t u = stack.back();
+      stack.pop_back();
+      const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[u]);
+      for (const auto& o : offs) {
+        const glm::ivec3 n = c + o.offset;
+        if (!g.spec.contains(n)) continue;
+        const int32_t v = g.compact_of_voxel[g.spec.index(n.x, n.y, n.z)];
+        if (v >= 0 && label[v] == UINT32_MAX) {
+          label[v] = count;
+          stack.push_back(uint32_t(v));
+        }
+      }
+    }
+    ++count;
+  }
+  return label;
+}
+
+// Nearest usable voxel to p by growing cubic shells around its voxel.
+static int32_t nearest_usable(const TraversalGraph& g, const glm::dvec3& p, const std::vector<uint32_t>& component,
+                              const std::vector<bool>& sourced) {
+  const glm::ivec3 c0 = g.spec.voxel_of(p);
+  const int max_r = std::max(g.spec.dims.x, std::max(g.spec.dims.y, g.spec.dims.z));
+  double best = std::numeric_limits<double>::infinity();
+  int32_t best_v = -1;
+  for (int r = 0; r <= max_r; ++r) {
+    if (best_v >= 0 && (r - 1) * g.spec.width > best) break;
+    for (int z = -r; z <= r; ++z)
+      for (int y = -r; y <= r; ++y)
+        for (int x = -r; x <= r; ++x) {
+          if (std::max(std::abs(x), std::max(std::abs(y), std::abs(z))) != r) continue;
+          const glm::ivec3 c = c0 + glm::ivec3(x, y, z);
+          if (!g.spec.contains(c)) continue;
+          const int32_t v = g.compact_of_voxel[g.spec.index(c.x, c.y, c.z)];
+          if (v < 0 || !sourced[component[v]]) continue;
+          const double d = glm::length(g.spec.center(c) - p);
+          if (d < best || (d == best && v < best_v)) best = d, best_v = v;
+        }
+  }
+  return best_v;
+}
+
+std::vector<int32_t> sample_voxels(const TraversalGraph& g, const std::vector<glm::vec3>& vertices,
+                                   const std::vector<uint32_t>& component, const std::vector<bool>& sourced,
+                                   size_t& moved) {
+  std::vector<int32_t> out(vertices.size(), -1);
+  moved = 0;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const glm::dvec3 p(vertices[i]);
+    const glm::ivec3 c = g.spec.voxel_of(p);
+    int32_t v = g.spec.contains(c) ? g.compact_of_voxel[g.spec.index(c.x, c.y, c.z)] : -1;
+    if (v < 0 || !sourced[component[v]]) {
+      v = nearest_usable(g, p, component, sourced);
+      ++moved;
+    }
+    out[i] = v;
+  }
+  return out;
+}
+
+}  // namespace aiw

@@ -1,0 +1,37 @@
+#include "pipeline/sources.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aiw {
+
+static void sort_unique(std::vector<uint32_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+std::vector<uint32_t> segment_sources(const TraversalGraph& g, const std::vector<Segment>& segments) {
+  std::vector<uint32_t> out;
+  for (const Segment& s : segments) {
+    const double len = glm::length(s.b - s.a) / g.spec.width;
+    const int steps = std::max(1, int(std::ceil(len * 8)));
+    for (int k = 0; k <= steps; ++k) {
+      const glm::dvec3 p = s.a + (s.b - s.a) * (double(k) / steps);
+      const glm::ivec3 c = g.spec.voxel_of(p);
+      if (!g.spec.contains(c)) continue;
+      const int32_t v = g.compact_of_voxel[g.spec.index(c.x, c.y, c.z)];
+      if (v >= 0) out.push_back(uint32_t(v));
+    }
+  }
+  sort_unique(out);
+  return out;
+}
+
+std::vector<uint32_t> occupancy_sources(const TraversalGraph& g, const std::vector<uint8_t>& occupancy) {
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i < occupancy.size(); ++i)
+    if (occupancy[i] && g.compact_of_voxel[i] >= 0) out.push_back(uint32_t(g.compact_of_voxel[i]));
+  return out;
+}
+
+}  // namespace aiw

@@ -1,0 +1,19 @@
+// Source voxels of a bone: where its anatomic distance is 0 (METHOD.md, stage 2, "Sources").
+//  - GVB: the traversable voxels that the bone's segments pass through (sampled every 1/8 voxel).
+//  - AIW: the traversable voxels of the bone's mesh occupancy.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "cpu/anatomic_distance.hpp"
+#include "rig/bones.hpp"
+
+namespace aiw {
+
+// Compact indices (sorted, unique) of the traversable voxels the segments cross.
+std::vector<uint32_t> segment_sources(const TraversalGraph& graph, const std::vector<Segment>& segments);
+
+// Compact indices (sorted, unique) of the traversable voxels where occupancy[voxel] != 0.
+std::vector<uint32_t> occupancy_sources(const TraversalGraph& graph, const std::vector<uint8_t>& occupancy);
+
+}  // namespace aiw
