@@ -231,6 +231,16 @@ TEST_CASE("voxelize: a closed lattice-aligned cube is solid, with exactly one bo
   check_volume_bounds(c, volume_in_voxels(tris), area_in_voxels(tris));
 }
 
+TEST_CASE("voxelize: a grid too big for one winding band gives the exact cube", "[voxelize]") {
+  // 180³ voxels exceed one band of interior_votes, so every axis is swept in several bands
+  const TriMesh cube = box_mesh(glm::dvec3(-1), glm::dvec3(1));
+  const GridSpec g = grid_for(cube, 176);
+  REQUIRE(g.dims == glm::ivec3(180));
+  const Counts c = count(voxelize_skin(g, cube));
+  CHECK(c.interior == int64_t(174) * 174 * 174);
+  CHECK(c.boundary == int64_t(178) * 178 * 178 - int64_t(174) * 174 * 174);
+}
+
 TEST_CASE("voxelize: a closed rotated cube is solid", "[voxelize]") {
   TriMesh cube = box_mesh(glm::dvec3(-1), glm::dvec3(1));
   const double a = 0.5, b = 0.3;
@@ -270,6 +280,7 @@ TEST_CASE("voxelize: the solid matches the generalized winding number of a close
     const GridSpec g = grid_for(mesh, 24);
     const auto classes = voxelize_skin(g, mesh);
     const auto tris = snap_triangles(g, mesh);
+    const AxisWinding windings[] = {axis_winding(g, tris, 0), axis_winding(g, tris, 1), axis_winding(g, tris, 2)};
     for (int64_t i = 0; i < g.count(); ++i) {
       if (classes[size_t(i)] == VoxelClass::Boundary) continue;
       const glm::dvec3 p = glm::dvec3(g.coord(i)) + 0.5;  // voxel units, like in_voxels
@@ -283,6 +294,10 @@ TEST_CASE("voxelize: the solid matches the generalized winding number of a close
       const bool inside = std::abs(omega / (4 * kPi)) > 0.5;
       INFO("voxel " << i);
       REQUIRE((classes[size_t(i)] == VoxelClass::Interior) == inside);
+      for (const AxisWinding& w : windings) {
+        REQUIRE(w.from_below[size_t(i)] == (inside ? 1 : 0));
+        REQUIRE(w.from_above[size_t(i)] == (inside ? 1 : 0));
+      }
     }
   }
 }
@@ -335,7 +350,7 @@ TEST_CASE("voxelize: two overlapping closed cubes give a solid union", "[voxeliz
   for (int k = 0; k < 2; ++k) {
     lo[k] = glm::dvec3(1e9);
     hi[k] = glm::dvec3(-1e9);
-    for (size_t t = 12 * k; t < 12 * k + 12; ++t)
+    for (size_t t = 12 * size_t(k); t < 12 * size_t(k) + 12; ++t)
       for (const auto& v : tris[t].v) {
         lo[k] = glm::min(lo[k], in_voxels(v));
         hi[k] = glm::max(hi[k], in_voxels(v));
@@ -357,7 +372,8 @@ TEST_CASE("voxelize: two overlapping closed cubes give a solid union", "[voxeliz
     bool strictly_inside = false;
     for (int k = 0; k < 2; ++k)
       strictly_inside |= glm::all(glm::greaterThan(c, lo[k] + 0.5)) && glm::all(glm::lessThan(c, hi[k] - 0.5));
-    if (strictly_inside) REQUIRE(classes[size_t(i)] == VoxelClass::Interior);
+    // (faces of one cube inside the other are skin too: those voxels are Boundary)
+    if (strictly_inside) REQUIRE(classes[size_t(i)] != VoxelClass::Exterior);
   }
 }
 
@@ -527,13 +543,37 @@ TEST_CASE("voxelize: columns through shared edges and vertices are counted once"
       {&cube, [&](glm::dvec3 p) { return std::max({std::abs(p.x - 7), std::abs(p.y - 7), std::abs(p.z - 7)}) - 4; }},
   };
   for (const Case& k : cases) {
-    const auto votes = interior_votes(g, snap_triangles(g, *k.mesh));
+    const auto tris = snap_triangles(g, *k.mesh);
+    const auto votes = interior_votes(g, tris);
+    const AxisWinding windings[] = {axis_winding(g, tris, 0), axis_winding(g, tris, 1), axis_winding(g, tris, 2)};
     for (int64_t i = 0; i < g.count(); ++i) {
       const double f = k.f(glm::dvec3(g.coord(i)));  // voxel centre minus 0.5, as the meshes are
       INFO("voxel " << i);
-      if (f < 0) REQUIRE(votes[size_t(i)] == 3);
-      if (f > 0) REQUIRE(votes[size_t(i)] == 0);
+      if (f == 0) continue;  // on the surface
+      REQUIRE(votes[size_t(i)] == (f < 0 ? 3 : 0));
+      // exactly one crossing per sheet: the winding is exactly 1 inside, 0 outside, on every axis
+      for (const AxisWinding& w : windings) {
+        REQUIRE(w.from_below[size_t(i)] == (f < 0 ? 1 : 0));
+        REQUIRE(w.from_above[size_t(i)] == (f < 0 ? 1 : 0));
+      }
     }
+  }
+}
+
+TEST_CASE("voxelize: a mesh sticking out of the grid still fills the part inside it", "[voxelize]") {
+  // crossings before the first voxel centre (even below the grid) and past the last one
+  const GridSpec g = unit_grid(12);
+  const glm::dvec3 lo(-3.3, 0.2, -0.1), hi(4.4, 14.7, 13.1);
+  const TriMesh box = box_mesh(lo, hi);
+  const auto votes = interior_votes(g, snap_triangles(g, box));
+  const auto occupancy = voxelize_occupancy(g, box);
+  for (int64_t i = 0; i < g.count(); ++i) {
+    const glm::dvec3 c = glm::dvec3(g.coord(i)) + 0.5;
+    const bool inside = glm::all(glm::greaterThan(c, lo)) && glm::all(glm::lessThan(c, hi));
+    INFO("voxel " << i);
+    REQUIRE(votes[size_t(i)] == (inside ? 3 : 0));
+    // the box covers every y and z layer (the face y = 0.2 makes layer 0 Boundary) and x up to 4.4
+    REQUIRE(occupancy[size_t(i)] == (g.coord(i).x <= 4 ? 1 : 0));
   }
 }
 
@@ -557,7 +597,7 @@ TEST_CASE("voxelize: progress is reported in order and ends at one", "[voxelize]
   CHECK(seen.back() == 1.0);
 }
 
-TEST_CASE("voxelize: a vertex far outside the grid is refused", "[voxelize]") {
+TEST_CASE("voxelize: a vertex far outside the grid, or a grid too big for int64, is refused", "[voxelize]") {
   TriMesh m = box_mesh(glm::dvec3(-1), glm::dvec3(1));
   const GridSpec g = grid_for(m, 32);
   m.positions[3] = glm::vec3(1e6f, 0.f, 0.f);
@@ -566,4 +606,7 @@ TEST_CASE("voxelize: a vertex far outside the grid is refused", "[voxelize]") {
   const LatticeTriangle far{{{0, 0, 0}, {kLatticeLimit + 1, 0, 0}, {0, 1, 0}}};
   REQUIRE_THROWS_AS(mark_boundary(g, {far}, flags), Error);
   REQUIRE_THROWS_AS(interior_votes(g, {far}), Error);
+  GridSpec huge = unit_grid(8);
+  huge.dims.y = kMaxGridDim + 1;
+  REQUIRE_THROWS_AS(interior_votes(huge, {}), Error);
 }

@@ -2,7 +2,7 @@
 #include "cpu/anatomic_distance.hpp"
 
 #include <cmath>
-#include <queue>
+#include <algorithm>
 #include <string>
 
 #include "core/error.hpp"
@@ -39,6 +39,9 @@ TraversalGraph build_traversal_graph(const GridSpec& spec, const std::vector<Vox
   std::vector<std::pair<uint64_t, uint16_t>> seen;  // small: the distinct masks found so far
   for (int64_t i = 0; i < spec.count(); ++i) {
     if (cls[i] == VoxelClass::Exterior) continue;
+    const glm::ivec3 at = spec.coord(i);
+    if (glm::any(glm::equal(at, glm::ivec3(0))) || glm::any(glm::equal(at, spec.dims - 1)))
+      fail(ErrorKind::Internal, "a traversable voxel touches the grid border; the grid needs a margin");
     if (g.voxel_of_compact.size() >= size_t(INT32_MAX)) fail(ErrorKind::Bind, "too many traversable voxels");
     g.compact_of_voxel[i] = int32_t(g.voxel_of_compact.size());
     g.voxel_of_compact.push_back(i);
@@ -84,37 +87,53 @@ std::vector<std::array<uint32_t, 3>> class_step_costs(const MuscleClasses& class
   return out;
 }
 
+// Dijkstra with a bucket queue (Dial's algorithm) whose buckets are as wide as the cheapest step
+// (kDistanceUnits: a face step with beta = 0). A step from a voxel in bucket k lands in bucket k+1 or later,
+// so every voxel in the lowest non-empty bucket is final and the bucket can be settled in any order: the
+// result is exactly Dijkstra's, in O(1) per queue operation.
 std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p) {
   const TraversalGraph& g = *p.graph;
   const auto& offs = neighbor_offsets(p.neighbors);
+  std::vector<int64_t> delta;  // neighbour offsets in grid index space
+  for (const auto& o : offs) delta.push_back(g.spec.index(o.offset.x, o.offset.y, o.offset.z));
+  uint32_t max_cost = 0;
+  for (const auto& c : p.class_costs)
+    for (uint32_t x : c) {
+      if (x < kDistanceUnits) fail(ErrorKind::Internal, "a step costs less than one voxel width");
+      max_cost = std::max(max_cost, x);
+    }
+  const size_t nbuckets = max_cost / kDistanceUnits + 2;
+  std::vector<std::vector<uint32_t>> bucket(nbuckets);
   std::vector<uint32_t> dist(g.size(), kUnreached);
-  using Item = std::pair<uint32_t, uint32_t>;  // (distance, compact index)
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  std::vector<uint8_t> settled(g.size(), 0);
+  size_t queued = 0;
   for (uint32_t s : p.sources) {
     if (s >= g.size()) fail(ErrorKind::Internal, "source voxel index out of range");
-    if (dist[s] != 0) {
-      dist[s] = 0;
-      heap.push({0, s});
-    }
+    if (dist[s] != 0) dist[s] = 0, bucket[0].push_back(s), ++queued;
   }
-  while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d != dist[u]) continue;  // stale entry
-    const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[u]);
-    for (const auto& o : offs) {
-      const glm::ivec3 n = c + o.offset;
-      if (!g.spec.contains(n)) continue;
-      const int32_t v = g.compact_of_voxel[g.spec.index(n.x, n.y, n.z)];
-      if (v < 0) continue;
-      const uint64_t nd = uint64_t(d) + p.class_costs[g.muscle_class[v]][o.kind];
-      if (nd >= kUnreached)
-        fail(ErrorKind::Bind, "an anatomic distance overflowed the 32-bit fixed point; lower the resolution or beta");
-      if (nd < dist[v]) {
-        dist[v] = uint32_t(nd);
-        heap.push({uint32_t(nd), uint32_t(v)});
+  std::vector<uint32_t> current;
+  for (uint64_t k = 0; queued > 0; ++k) {
+    current.swap(bucket[k % nbuckets]);
+    queued -= current.size();
+    for (uint32_t u : current) {
+      if (settled[u] || dist[u] / kDistanceUnits != k) continue;  // stale entry
+      settled[u] = 1;
+      const uint32_t d = dist[u];
+      const int64_t gi = g.voxel_of_compact[u];
+      for (size_t n = 0; n < delta.size(); ++n) {
+        const int32_t v = g.compact_of_voxel[gi + delta[n]];
+        if (v < 0 || settled[v]) continue;
+        const uint64_t nd = uint64_t(d) + p.class_costs[g.muscle_class[v]][offs[n].kind];
+        if (nd >= kUnreached)
+          fail(ErrorKind::Bind, "an anatomic distance overflowed the 32-bit fixed point; lower the resolution or beta");
+        if (nd < dist[v]) {
+          dist[v] = uint32_t(nd);
+          bucket[(nd / kDistanceUnits) % nbuckets].push_back(uint32_t(v));
+          ++queued;
+        }
       }
     }
+    current.clear();
   }
   return dist;
 }

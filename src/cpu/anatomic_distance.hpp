@@ -40,7 +40,8 @@ struct MuscleClasses {
   std::vector<uint64_t> masks;  // bit m set: muscle m contains the voxel
 };
 
-// Builds the graph from voxel classes. `muscle_masks`, if not empty, gives per grid voxel the bit set of
+// Builds the graph from voxel classes. Traversable voxels must not touch the grid's border (make_grid leaves
+// a margin), so that every neighbour of a traversable voxel is inside the grid. `muscle_masks`, if not empty, gives per grid voxel the bit set of
 // muscles containing it (at most 64 muscles). Fills `classes`.
 TraversalGraph build_traversal_graph(const GridSpec& spec, const std::vector<VoxelClass>& cls,
                                      const std::vector<uint64_t>& muscle_masks, MuscleClasses& classes);
@@ -63,7 +64,7 @@ struct DistanceProblem {
   std::vector<uint32_t> sources;                     // compact indices, distance 0
 };
 
-// Dijkstra (binary heap) over the traversal graph: per compact voxel, the cheapest path length from any
+// Dijkstra (bucket queue, exact) over the traversal graph: per compact voxel, the cheapest path length from any
 // source in fixed-point units, or kUnreached. Throws aiw::Error(Bind) if a distance would overflow 32 bits.
 std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& problem);
 

@@ -35,7 +35,10 @@ std::function<void(double)> sub_progress(const std::function<void(double)>& prog
 
 }  // namespace
 
-void check_lattice_bounds(const std::vector<LatticeTriangle>& triangles) {
+void check_lattice_bounds(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles) {
+  for (int i = 0; i < 3; ++i)
+    if (grid.dims[i] < 1 || grid.dims[i] > kMaxGridDim)
+      fail(ErrorKind::Internal, "a voxel grid dimension is outside 1.." + std::to_string(kMaxGridDim));
   for (const auto& t : triangles)
     if (!within_lattice_limit(t.v[0]) || !within_lattice_limit(t.v[1]) || !within_lattice_limit(t.v[2]))
       fail(ErrorKind::Internal, "a lattice triangle has a coordinate beyond kLatticeLimit; snap it with snap_triangles");

@@ -16,30 +16,32 @@
 // Stage 1b, interior (interior_votes): a winding-number fill voted over three axes, robust to open
 // holes, overlapping parts, duplicated and inverted triangles (plain parity is not).
 //   For each axis a and each column of voxel centres parallel to a, every triangle whose
-//   projection onto the plane ⟂ a contains the column counts one crossing, signed s = ±1 by the
-//   triangle's orientation seen along +a (the sign of the a-component of its normal; triangles
-//   edge-on to a are skipped). Containment uses exact edge functions with a symbolic perturbation
-//   of the column centre, c + (ε, ε²) in the projected plane, so a column through an edge shared by
-//   two triangles is counted by exactly one of them and a column through a vertex is counted once.
+//   projection onto the plane ⟂ a contains the column counts one crossing, signed by the
+//   triangle's orientation seen along +a: s = +1 where its normal's a-component is negative (the
+//   ray along +a enters through its front), −1 where positive; triangles edge-on to a are skipped.
+//   Containment uses exact edge functions with a symbolic perturbation of the column centre,
+//   c + (ε, ε²) in the projected plane, so a column through an edge shared by two triangles is
+//   counted by exactly one of them and a column through a vertex is counted once.
 //   The crossing's coordinate along a is an exact rational (barycentric numerators / 2D area); it
 //   adds s to the first voxel whose centre lies strictly beyond it. W(k), the prefix sum along the
-//   column, is the winding number of the ray from −∞ up to voxel k's centre, and total − W(k) that
-//   of the ray from +∞. Along axis a a voxel is "inside" iff BOTH are nonzero:
+//   column, is the winding number seen by the ray from −∞ up to voxel k's centre, and W(k) − total
+//   the one seen by the ray from +∞. Along axis a a voxel is "inside" iff BOTH are nonzero:
 //       W(k) != 0  and  W(k) != total(column).
-//   A closed, consistently oriented mesh gives W = ±1 inside and 0 outside (total 0); an inverted
-//   mesh gives −1 for +1; duplicated triangles ±2; overlapping closed parts add up (nonzero in the
-//   union, if all are oriented the same way). A hole or a flipped triangle fools only the rays
+//   A closed, outward-facing mesh gives W = +1 inside and 0 outside (total 0); an inverted mesh
+//   gives −1; duplicated triangles ±2; overlapping closed parts add up (nonzero in the union, if
+//   all are oriented the same way). A hole or a flipped triangle fools only the rays
 //   that pass through it, and only on one side, so that axis calls the voxel outside and the other
 //   two axes outvote it: a voxel is Interior when at least 2 of the 3 axes call it inside.
 //
-// Integer bounds (why int64 is enough). The grid spans at most (kMaxResolution + 2*kGridMargin)
-// = 2052 voxels, so grid lattice coordinates lie in [0, 2052*64] ⊂ [0, 2^18). snap_triangles
+// Integer bounds (why int64 is enough). make_grid gives at most kMaxResolution + 2*kGridMargin =
+// 2052 voxels per axis (a hand-made GridSpec may have up to kMaxGridDim), so grid lattice
+// coordinates lie in [0, 2^18). snap_triangles
 // accepts vertices with |coordinate| <= kLatticeLimit = 2^19 (the mesh may stick out of the grid)
 // and throws otherwise. Then: edges < 2^20; triangle normals (cross products) < 2^41; a normal
 // dotted with a vertex < 3·2^60, with a box corner < 2^61, and their differences < 5·2^60 < 2^63;
 // edge × axis projections < 2^41; the 2D area A and edge functions < 2^41; the crossing numerator
 // Σ λ_i a_i <= A·2^19 < 2^60. Per-column winding sums are int32 (at most one crossing per
-// triangle). mark_boundary and interior_votes check the vertex bound on entry.
+// triangle). mark_boundary and interior_votes check both bounds on entry (check_lattice_bounds).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -53,8 +55,9 @@ namespace aiw {
 
 // Largest |lattice coordinate| a vertex may have (see the bounds above).
 constexpr int64_t kLatticeLimit = int64_t(1) << 19;
-static_assert((kMaxResolution + 2 * kGridMargin + 1) * kLatticeUnits < (int64_t(1) << 18),
-              "the grid must fit in [0, 2^18) lattice units for the int64 bounds of voxelize.hpp");
+// Largest number of voxels along one grid axis: the grid must fit in [0, 2^18) lattice units.
+constexpr int kMaxGridDim = int((int64_t(1) << 18) / kLatticeUnits - 1);
+static_assert(kMaxResolution + 2 * kGridMargin <= kMaxGridDim, "make_grid's grids must meet the int64 bounds above");
 
 // A triangle with its vertices on the lattice: lattice point L is at origin + L/kLatticeUnits*width.
 struct LatticeTriangle {
@@ -66,9 +69,10 @@ struct LatticeTriangle {
 constexpr int64_t floor_div(int64_t a, int64_t b) { return a / b - ((a % b != 0 && a < 0) ? 1 : 0); }
 constexpr int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
 
-// Throws Error(Internal) unless every coordinate of every triangle is within ±kLatticeLimit (the
-// precondition of mark_boundary and interior_votes; snap_triangles guarantees it).
-void check_lattice_bounds(const std::vector<LatticeTriangle>& triangles);
+// Throws Error(Internal) unless every grid dimension is in [1, kMaxGridDim] and every coordinate of
+// every triangle is within ±kLatticeLimit: the precondition of mark_boundary and interior_votes
+// (make_grid and snap_triangles guarantee it).
+void check_lattice_bounds(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles);
 
 // Snaps every triangle of `mesh` to the lattice of `grid`, in the mesh's order. Drops triangles
 // whose three indices are not distinct (they name no surface); keeps zero-area ones. Throws
@@ -86,6 +90,17 @@ void mark_boundary(const GridSpec& grid, const std::vector<LatticeTriangle>& tri
 // at the voxel centre (the rule above). Size grid.count().
 std::vector<uint8_t> interior_votes(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
                                     const std::function<void(double)>& progress = {});
+
+// The two winding numbers of one axis (0, 1, 2 = x, y, z) at every voxel centre, before the vote;
+// for tests, and to compare a GPU version stage by stage (full-grid int32: keep grids small).
+// from_below[i] = W(k), the signed crossings between −∞ and the centre; from_above[i] = W(k) − total,
+// minus the signed crossings between the centre and +∞. A crossing counts +1 where the triangle
+// faces −axis (the ray along +axis enters through its front) and −1 where it faces +axis, so for a
+// closed mesh both equal its winding number: +1 inside an outward-facing mesh, 0 outside.
+struct AxisWinding {
+  std::vector<int32_t> from_below, from_above;
+};
+AxisWinding axis_winding(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles, int axis);
 
 // Whether the crossing-count rule calls a voxel with `votes` axes Interior (votes >= 2).
 constexpr bool interior_by_votes(uint8_t votes) { return votes >= 2; }

@@ -162,7 +162,7 @@ void mark_triangle(const GridSpec& grid, const LatticeTriangle& t, std::vector<u
 
 void mark_boundary(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles, std::vector<uint8_t>& flags,
                    const std::function<void(double)>& progress) {
-  check_lattice_bounds(triangles);
+  check_lattice_bounds(grid, triangles);
   const size_t count = size_t(grid.count());
   if (flags.empty()) flags.assign(count, 0);
   if (flags.size() != count) fail(ErrorKind::Internal, "mark_boundary: the flag grid does not match the GridSpec");

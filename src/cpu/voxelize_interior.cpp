@@ -9,6 +9,7 @@
 // neither the band split nor the triangle order changes the result.
 #include <algorithm>
 
+#include "core/error.hpp"
 #include "cpu/voxelize.hpp"
 
 namespace aiw {
@@ -17,7 +18,7 @@ namespace {
 
 constexpr int64_t W = kLatticeUnits;        // voxel width in lattice units
 constexpr int64_t kHalf = kLatticeUnits / 2;  // voxel centre offset
-constexpr size_t kBandBytes = size_t(64) << 20;  // per-band winding buffer budget
+constexpr size_t kBandBytes = size_t(16) << 20;  // per-band winding buffer budget (4 Mi voxels)
 
 struct Point2 {
   int64_t x, y;
@@ -42,7 +43,7 @@ struct ProjectedTriangle {
   Point2 p[3];
   int64_t h[3];
   int64_t area;  // > 0, twice the projected area
-  int sign;      // +1 when the triangle was counter-clockwise seen along +a, else −1
+  int sign;      // +1 when the triangle faces −a (a ray along +a enters through its front), else −1
 };
 
 // Projects t along axis a; false when it is edge-on (zero projected area).
@@ -54,12 +55,12 @@ bool project(const LatticeTriangle& t, int a, ProjectedTriangle& out) {
   }
   out.area = cross2(out.p[0], out.p[1], out.p[2]);
   if (out.area == 0) return false;
-  out.sign = 1;
+  // area is the a-component of the normal: negative where the triangle faces −a
+  out.sign = out.area < 0 ? 1 : -1;
   if (out.area < 0) {
     std::swap(out.p[1], out.p[2]);
     std::swap(out.h[1], out.h[2]);
     out.area = -out.area;
-    out.sign = -1;
   }
   return true;
 }
@@ -127,51 +128,79 @@ void add_crossings(const GridSpec& grid, const LatticeTriangle& tri, Band& band)
     }
 }
 
-// Prefix-sums every column of the band (in memory order, a running sum per column) and adds the
-// axis's vote to every voxel where W != 0 and W != total.
-void vote_band(const GridSpec& grid, Band& band, std::vector<uint8_t>& votes) {
+// Prefix-sums every column of the band (in memory order, a running sum per column) and calls
+// visit(grid index, W, total) for every voxel of the band.
+template <class Visit>
+void sweep_band(const GridSpec& grid, const Band& band, Visit&& visit) {
   std::vector<int32_t> winding(band.total.size(), 0);
-  glm::i64vec3 c;
-  for (c.z = 0; c.z < band.dims.z; ++c.z)
-    for (c.y = 0; c.y < band.dims.y; ++c.y)
-      for (c.x = 0; c.x < band.dims.x; ++c.x) {
-        const size_t col = size_t(band.column_of(c));
-        const int32_t wnd = winding[col] += band.delta[size_t(band.local_index(c))];
-        if (wnd == 0 || wnd == band.total[col]) continue;
-        glm::i64vec3 g = c;
-        g[band.band_axis] += band.b0;
-        ++votes[size_t(grid.index(int(g.x), int(g.y), int(g.z)))];
+  const int64_t lx = band.dims.x, ly = band.dims.y, lz = band.dims.z;
+  int64_t local = 0;
+  for (int64_t z = 0; z < lz; ++z)
+    for (int64_t y = 0; y < ly; ++y) {
+      glm::i64vec3 row(0, y, z);
+      // along a row x varies: the column is fixed for a = x, else it steps by one
+      const int64_t col0 = band.column_of(row), col_step = band.a == 0 ? 0 : 1;
+      row[band.band_axis] += band.b0;
+      const int64_t global0 = grid.index(0, int(row.y), int(row.z));
+      for (int64_t x = 0; x < lx; ++x, ++local) {
+        const size_t col = size_t(col0 + col_step * x);
+        const int32_t wnd = winding[col] += band.delta[size_t(local)];
+        visit(size_t(global0 + x), wnd, band.total[col]);
       }
+    }
+}
+
+// Computes the winding of axis a band by band and calls visit(grid index, W, total) for every voxel.
+// `progress` gets the fraction of this axis done.
+template <class Visit>
+void sweep_axis(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles, int a,
+                const std::function<void(double)>& progress, Visit&& visit) {
+  const glm::i64vec3 dims(grid.dims);
+  const int band_axis = a == 2 ? 1 : 2;
+  const int64_t row_voxels = grid.count() / dims[band_axis];
+  const int64_t rows_per_band = std::max<int64_t>(1, int64_t(kBandBytes / sizeof(int32_t)) / row_voxels);
+  const size_t report_every = std::max<size_t>(1, triangles.size() / 16);
+  for (int64_t b0 = 0; b0 < dims[band_axis]; b0 += rows_per_band) {
+    Band band{a, (a + 1) % 3, (a + 2) % 3, band_axis, b0, std::min(dims[band_axis], b0 + rows_per_band), dims, {}, {}};
+    band.dims[band_axis] = band.b1 - band.b0;
+    const int64_t band_voxels = band.dims.x * band.dims.y * band.dims.z;
+    band.delta.assign(size_t(band_voxels), 0);
+    band.total.assign(size_t(band_voxels / band.dims[a]), 0);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      add_crossings(grid, triangles[t], band);
+      if (progress && (t + 1) % report_every == 0)
+        progress((b0 + double(band.b1 - b0) * double(t + 1) / double(triangles.size())) / double(dims[band_axis]));
+    }
+    sweep_band(grid, band, visit);
+    if (progress) progress(double(band.b1) / double(dims[band_axis]));
+  }
 }
 
 }  // namespace
 
 std::vector<uint8_t> interior_votes(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
                                     const std::function<void(double)>& progress) {
-  check_lattice_bounds(triangles);
+  check_lattice_bounds(grid, triangles);
   std::vector<uint8_t> votes(size_t(grid.count()), 0);
-  const glm::i64vec3 dims(grid.dims);
   for (int a = 0; a < 3; ++a) {
-    const int band_axis = a == 2 ? 1 : 2;
-    const int64_t row_voxels = grid.count() / dims[band_axis];
-    const int64_t rows_per_band = std::max<int64_t>(1, int64_t(kBandBytes / sizeof(int32_t)) / row_voxels);
-    for (int64_t b0 = 0; b0 < dims[band_axis]; b0 += rows_per_band) {
-      Band band{a, (a + 1) % 3, (a + 2) % 3, band_axis, b0, std::min(dims[band_axis], b0 + rows_per_band), dims, {}, {}};
-      band.dims[band_axis] = band.b1 - band.b0;
-      band.delta.assign(size_t(band.dims.x * band.dims.y * band.dims.z), 0);
-      band.total.assign(size_t(band.dims.x * band.dims.y * band.dims.z / band.dims[a]), 0);
-      const size_t report_every = std::max<size_t>(1, triangles.size() / 16);
-      for (size_t t = 0; t < triangles.size(); ++t) {
-        add_crossings(grid, triangles[t], band);
-        if (progress && (t + 1) % report_every == 0)
-          progress((a + (b0 + double(band.b1 - b0) * double(t + 1) / double(triangles.size())) /
-                            double(dims[band_axis])) / 3.0);
-      }
-      vote_band(grid, band, votes);
-      if (progress) progress((a + double(band.b1) / double(dims[band_axis])) / 3.0);
-    }
+    std::function<void(double)> axis_progress;
+    if (progress) axis_progress = [&progress, a](double f) { progress((a + f) / 3.0); };
+    sweep_axis(grid, triangles, a, axis_progress, [&votes](size_t i, int32_t wnd, int32_t total) {
+      if (wnd != 0 && wnd != total) ++votes[i];
+    });
   }
   return votes;
+}
+
+AxisWinding axis_winding(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles, int axis) {
+  check_lattice_bounds(grid, triangles);
+  if (axis < 0 || axis > 2) fail(ErrorKind::Internal, "axis_winding: the axis must be 0, 1 or 2");
+  AxisWinding out{std::vector<int32_t>(size_t(grid.count()), 0), std::vector<int32_t>(size_t(grid.count()), 0)};
+  sweep_axis(grid, triangles, axis, {}, [&out](size_t i, int32_t wnd, int32_t total) {
+    out.from_below[i] = wnd;
+    out.from_above[i] = wnd - total;
+  });
+  return out;
 }
 
 }  // namespace aiw

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -721,6 +721,11 @@ json parse_json_file(const Context& ctx) {
     if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
       what = what.substr(p + 2);
     fail(ErrorKind::Input, ctx.file + ": not valid JSON: " + what + "; fix the syntax (// and /* */ comments are allowed)");
+  } catch (const json::exception& e) {
+    // e.g. out_of_range 406 "number overflow parsing '1e999'"
+    std::string what = e.what();
+    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    fail(ErrorKind::Input, ctx.file + ": not valid JSON: " + what + "; use finite numbers");
   }
 }
 
@@ -762,9 +767,7 @@ Anatomy load_anatomy(const std::string& manifest_path, const GltfDocument& doc) 
                            " (names are compared ignoring case, spaces, '_', '-', '(' and ')'); give each entry its own name");
   };
   const auto entry_name = [&](const json& e, const std::string& label) {
-    const std::string name =
-        ctx.string_value(ctx.require(e, "name", label, "give the entry a \"name\""), label + ".name");
-    return name;
+    return ctx.string_value(ctx.require(e, "name", label, "give the entry a \"name\""), label + ".name");
   };
 
   const json& bones = ctx.require(root, "bones", "top level", "list the bone meshes in \"bones\": [...]");

@@ -95,11 +95,18 @@ tinygltf::Model parse_model(const std::string& path, std::vector<std::string>& w
   } catch (const std::exception& e) {
     input_error(path + ": cannot parse: " + e.what());
   }
-  if (!ok || !err.empty()) {
+  if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     if (err.empty()) err = "not a valid glTF file";
     input_error(path + ": cannot load: " + err);
   }
+  // On success err holds only complaints tinygltf recovered from; one of them is wrong (the spec
+  // makes skin.inverseBindMatrices optional), the rest become warnings.
+  std::string kept_err;
+  std::istringstream lines(err);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("'inverseBindMatrices' property is missing") == std::string::npos) kept_err += line + "\n";
+  add_warnings(path, kept_err, warnings);
   add_warnings(path, warn, warnings);
   return model;
 }

@@ -1,0 +1,180 @@
+// End-to-end tests of `aiw bind` and `aiw compare`: the real executable on the bundled models, with the
+// output checked by reloading it and by the Khronos glTF validator.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/gltf_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace aiw;
+
+namespace {
+
+struct Run {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Run run(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / ("aiw-cli-" + std::to_string(::getpid()) + ".log");
+  const std::string cmd = std::string(AIW_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("aiw-cli-test-" + std::to_string(::getpid())) / name;
+  fs::create_directories(d);
+  return d;
+}
+
+std::string model(const std::string& rel) { return std::string(AIW_DATA_DIR) + "/rigged/" + rel; }
+
+const std::vector<std::string> kModels = {
+    "khronos-RiggedSimple/RiggedSimple.glb", "khronos-SimpleSkin/SimpleSkin.gltf",
+    "khronos-CesiumMan/CesiumMan.glb",       "khronos-Fox/Fox.glb",
+    "khronos-RiggedFigure/RiggedFigure.glb", "threejs-RobotExpressive/RobotExpressive.glb"};
+
+void check_weights(const GltfDocument& doc, int k) {
+  for (const auto& p : doc.primitives) {
+    REQUIRE(p.original_influences == (k > 4 ? 8 : 4));
+    for (size_t v = 0; v < p.positions.size(); ++v) {
+      double sum = 0;
+      int nonzero = 0;
+      for (int i = 0; i < 8; ++i) {
+        const float w = p.original_weights[v][i];
+        REQUIRE(std::isfinite(w));
+        REQUIRE(w >= 0.0f);
+        sum += w;
+        nonzero += w > 0;
+      }
+      INFO("mesh " << p.mesh << " vertex " << v);
+      REQUIRE(nonzero >= 1);
+      REQUIRE(nonzero <= k);
+      REQUIRE(std::abs(sum - 1.0) <= 1e-6);
+    }
+  }
+}
+
+int validator_errors(const std::string& file) {
+  const std::string cmd = "node " + std::string(AIW_VALIDATOR) + " " + file + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("cli: aiw bind with default settings binds every bundled model", "[cli][slow]") {
+  const fs::path dir = scratch("defaults");
+  for (const auto& m : kModels) {
+    const std::string stem = fs::path(m).stem().string();
+    const std::string out = (dir / (stem + ".glb")).string();
+    const std::string report = (dir / (stem + ".json")).string();
+    const Run r = run("bind " + model(m) + " -o " + out + " --report " + report);
+    INFO(m << "\n" << r.output);
+    REQUIRE(r.code == 0);
+    const GltfDocument in = load_gltf(model(m));
+    const GltfDocument doc = load_gltf(out);
+    REQUIRE(doc.primitives.size() == in.primitives.size());
+    for (size_t i = 0; i < in.primitives.size(); ++i) {
+      REQUIRE(doc.primitives[i].positions == in.primitives[i].positions);  // same vertices, same order
+      REQUIRE(doc.primitives[i].triangles == in.primitives[i].triangles);
+    }
+    check_weights(doc, 4);
+    CHECK(validator_errors(out) == 0);
+    std::ifstream rf(report);
+    const nlohmann::json rep = nlohmann::json::parse(rf);
+    REQUIRE(rep["stages"].size() >= 5);
+    for (const auto& s : rep["stages"]) CHECK(s["seconds"].get<double>() >= 0.0);
+    CHECK(rep["peak_memory_bytes"].get<double>() > 0);
+    CHECK(rep["skins"][0]["voxels"]["traversable"].get<long>() > 0);
+    CHECK(rep["skins"][0]["bones"].size() >= 1);
+    if (stem == "RobotExpressive") {  // a joint with no geometry near it is named in a warning, not an error
+      bool named = false;
+      for (const auto& w : rep["warnings"]) named |= w.get<std::string>().find("'Hips' has no traversable voxel") != std::string::npos;
+      CHECK(named);
+    }
+  }
+}
+
+TEST_CASE("cli: eight influences go to JOINTS_1/WEIGHTS_1, six neighbours work", "[cli]") {
+  const fs::path dir = scratch("k8");
+  const std::string out = (dir / "fig.glb").string();
+  const Run r = run("bind " + model("khronos-RiggedFigure/RiggedFigure.glb") + " -o " + out +
+                    " --resolution 64 --max-influences 8 --prune 0 --neighbors 6 -q");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const GltfDocument doc = load_gltf(out);
+  check_weights(doc, 8);
+  const auto& attrs = doc.model.meshes[doc.primitives[0].mesh].primitives[doc.primitives[0].primitive].attributes;
+  CHECK(attrs.count("JOINTS_1") == 1);
+  CHECK(attrs.count("WEIGHTS_1") == 1);
+  CHECK(validator_errors(out) == 0);
+}
+
+TEST_CASE("cli: a bind against the artist's weights scores close to them", "[cli]") {
+  const fs::path dir = scratch("compare");
+  const std::string out = (dir / "simple.glb").string();
+  REQUIRE(run("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out + " --resolution 64 -q").code == 0);
+  const std::string json = (dir / "score.json").string();
+  const Run r = run("compare " + model("khronos-RiggedSimple/RiggedSimple.glb") + " " + out + " --json " + json);
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  std::ifstream jf(json);
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  CHECK(j["deformation_rms"].get<double>() < 0.01);  // random weights score about 0.14
+  CHECK(j["dominant_agreement"].get<double>() > 0.8);
+  // a file against itself is a perfect match
+  const Run self = run("compare " + out + " " + out);
+  CHECK(self.output.find("deformation RMS     0.00000") != std::string::npos);
+}
+
+TEST_CASE("cli: bad input exits non-zero with a clear message and writes nothing", "[cli]") {
+  const fs::path dir = scratch("bad");
+  const std::string out = (dir / "out.glb").string();
+  // an existing output must survive a failed bind untouched
+  { std::ofstream(out) << "keep me"; }
+
+  SECTION("a missing input file is a usage error") {
+    const Run r = run("bind " + (dir / "nope.glb").string() + " -o " + out);
+    CHECK(r.code == 2);
+  }
+  SECTION("a truncated .glb is an input error naming the file") {
+    const std::string cut = (dir / "cut.glb").string();
+    std::ifstream src(model("khronos-CesiumMan/CesiumMan.glb"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(src)), {});
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, 1000);
+    const Run r = run("bind " + cut + " -o " + out);
+    CHECK(r.code == 3);
+    CHECK(r.output.find("cut.glb") != std::string::npos);
+  }
+  SECTION("an output folder that does not exist is an output error") {
+    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "no/such/out.glb").string());
+    CHECK(r.code == 5);
+    CHECK(!fs::exists(dir / "no"));
+  }
+  SECTION("an output that is not .glb or .gltf is a usage error") {
+    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
+    CHECK(r.code == 2);
+  }
+  SECTION("joints that exclude every bone make the bind fail") {
+    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");
+    CHECK(r.code == 4);
+    CHECK(r.output.find("no joint can carry weight") != std::string::npos);
+  }
+  std::ifstream kept(out);
+  std::string content((std::istreambuf_iterator<char>(kept)), {});
+  CHECK(content == "keep me");
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp-") == std::string::npos);
+}
