@@ -25,7 +25,7 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/cpu/*.cpp
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp)
+  ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp)
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
