@@ -14,9 +14,8 @@ $SUDO apt-get install -y --no-install-recommends \
 if ! command -v npm >/dev/null 2>&1; then
   $SUDO apt-get install -y --no-install-recommends nodejs npm
 fi
-# The Khronos glTF validator (used by the tests) comes from npm, installed into the repo's tools/.
+# The Khronos glTF validator (used by the tests) comes from npm, pinned to one version in tools/package.json (it has no dependencies).
 here="$(cd "$(dirname "$0")/.." && pwd)"
-if [ ! -x "$here/tools/node_modules/.bin/gltf_validator" ] && [ ! -f "$here/tools/node_modules/gltf-validator/package.json" ]; then
-  mkdir -p "$here/tools"
-  (cd "$here/tools" && npm install --no-audit --no-fund --silent gltf-validator@2 >/dev/null)
+if [ ! -f "$here/tools/node_modules/gltf-validator/package.json" ]; then
+  (cd "$here/tools" && npm install --no-audit --no-fund --no-package-lock --silent)
 fi

@@ -84,9 +84,9 @@ tinygltf::Model parse_model(const std::string& path, std::vector<std::string>& w
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
+  if (is_glb(bytes)) check_glb_header(path, bytes);
   try {
     if (is_glb(bytes)) {
-      check_glb_header(path, bytes);
       ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
     } else {
       ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),

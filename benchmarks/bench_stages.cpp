@@ -1,0 +1,132 @@
+// aiw_bench: times every stage of a bind on the CPU reference path (median of several runs) for a set of
+// models and resolutions, and prints a markdown table (and JSON with --json FILE).
+//
+// usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--threads T] [--json FILE] MODEL.glb...
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "io/gltf_io.hpp"
+#include "pipeline/bind.hpp"
+
+using namespace aiw;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// "skin 0 'x': voxelize skin at 31x101x132" -> "voxelize skin"
+std::string stage_key(const std::string& name) {
+  std::string s = name;
+  const size_t colon = s.find(": ");
+  if (colon != std::string::npos) s = s.substr(colon + 2);
+  for (const char* cut : {" at ", " for ", " ("}) {
+    const size_t p = s.find(cut);
+    if (p != std::string::npos) s = s.substr(0, p);
+  }
+  return s;
+}
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(std::stoi(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 3, threads = 0;
+  std::vector<int> resolutions = {128, 256, 384};
+  std::string json_path;
+  std::vector<std::string> models;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--runs" && i + 1 < argc) runs = std::stoi(argv[++i]);
+    else if (a == "--resolutions" && i + 1 < argc) resolutions = parse_list(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "-h" || a == "--help") {
+      std::puts("usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--threads T] [--json FILE] MODEL...");
+      return 0;
+    } else models.push_back(a);
+  }
+  if (models.empty()) {
+    std::fprintf(stderr, "aiw_bench: name at least one model (.glb/.gltf)\n");
+    return 2;
+  }
+  const std::vector<std::string> order = {"weld vertices",    "voxelize skin",  "build voxel graph",
+                                          "bones from the skeleton", "sample voxels of the vertices",
+                                          "anatomic distance", "weights"};
+  nlohmann::json all = nlohmann::json::array();
+  std::printf("| model | res | grid | traversable | bones |");
+  for (const auto& k : order) std::printf(" %s (s) |", k.c_str());
+  std::printf(" bind total (s) |\n|---|---|---|---|---|");
+  for (size_t i = 0; i < order.size(); ++i) std::printf("---|");
+  std::printf("---|\n");
+  try {
+    for (const auto& path : models) {
+      const GltfDocument doc = load_gltf(path);
+      for (int res : resolutions) {
+        BindOptions opt;
+        opt.resolution = res;
+        opt.threads = threads;
+        std::map<std::string, std::vector<double>> times;
+        std::vector<double> totals;
+        nlohmann::json report;
+        for (int r = 0; r < runs; ++r) {
+          Progress progress(false);
+          const auto t0 = std::chrono::steady_clock::now();
+          BindResult result = bind(doc, nullptr, opt, progress);
+          totals.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          std::map<std::string, double> sum;
+          for (const auto& [name, s] : progress.timings()) sum[stage_key(name)] += s;
+          for (const auto& [k, s] : sum) times[k].push_back(s);
+          report = result.report;
+        }
+        const auto& skin0 = report["skins"][0];
+        const auto dims = skin0["grid"]["dims"];
+        long traversable = 0, bones = 0;
+        for (const auto& s : report["skins"]) {
+          traversable += s["voxels"]["traversable"].get<long>();
+          bones += long(s["bones"].size());
+        }
+        const std::string name = std::filesystem::path(path).stem().string();
+        std::printf("| %s | %d | %dx%dx%d | %ld | %ld |", name.c_str(), res, dims[0].get<int>(), dims[1].get<int>(),
+                    dims[2].get<int>(), traversable, bones);
+        nlohmann::json row = {{"model", name}, {"resolution", res}, {"runs", runs}, {"traversable_voxels", traversable},
+                              {"bones", bones}, {"grid", dims}};
+        for (const auto& k : order) {
+          const double m = times.count(k) ? median(times[k]) : 0.0;
+          std::printf(" %.3f |", m);
+          row["stages"][k] = {{"median_s", m},
+                              {"min_s", times.count(k) ? *std::min_element(times[k].begin(), times[k].end()) : 0.0},
+                              {"max_s", times.count(k) ? *std::max_element(times[k].begin(), times[k].end()) : 0.0}};
+        }
+        std::printf(" %.3f |\n", median(totals));
+        std::fflush(stdout);
+        row["bind_total_median_s"] = median(totals);
+        all.push_back(row);
+      }
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "aiw_bench: %s\n", e.what());
+    return e.exit_code();
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";
+  return 0;
+}
