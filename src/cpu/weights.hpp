@@ -21,7 +21,7 @@ double eq2_weight(double d, double alpha);
 struct WeightOptions {
   double alpha = 0.7;
   int max_influences = 4;  // 1..8
-  double prune = 0.05;     // relative threshold, 0 keeps everything
+  double prune = 0.1;      // relative threshold, 0 keeps everything (default chosen by measuring, README)
 };
 
 struct VertexWeights {
