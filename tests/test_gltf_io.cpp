@@ -407,6 +407,23 @@ TEST_CASE("gltf: SimpleSkin's four external buffers are written into one .bin ne
   require_valid(out, bundled("khronos-SimpleSkin", "SimpleSkin.gltf"));
 }
 
+TEST_CASE("gltf: a .glb written as .gltf and back keeps its texture and passes the validator", "[gltf]") {
+  TempDir dir("aiw-gltf");
+  fs::path input = bundled("khronos-CesiumMan", "CesiumMan.glb");
+  GltfDocument doc = load_gltf(input.string());
+  auto written = own_influences(doc, 4);
+  save_gltf(doc, written, (dir / "man.gltf").string());
+  CHECK(fs::exists(dir / "man.bin"));
+  GltfDocument as_gltf = load_gltf((dir / "man.gltf").string());
+  require_same_primitives(doc, as_gltf, written);
+  require_same_scene(doc.model, as_gltf.model);
+  require_valid(dir / "man.gltf", input);
+  save_gltf(as_gltf, written, (dir / "man.glb").string());
+  GltfDocument back = load_gltf((dir / "man.glb").string());
+  require_same_scene(doc.model, back.model);
+  require_valid(dir / "man.glb", input);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Decoding corners
 
