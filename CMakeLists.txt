@@ -25,12 +25,41 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/cpu/*.cpp
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp)
+  ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/gpu/*.cpp)
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
 target_link_libraries(aiw_lib PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(aiw_lib PUBLIC GLM_FORCE_XYZW_ONLY AIW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# ---- Vulkan compute layer (src/gpu) and shaders (shaders/*.comp) ---------------------------------
+# Each shaders/<name>.comp is compiled at build time to SPIR-V in a header <build>/shaders/<name>.h
+# (array <name>_spv), included only by src/gpu/shaders.cpp. Nothing generated lands in the source tree.
+find_package(Vulkan REQUIRED)
+find_program(AIW_GLSLANG glslangValidator REQUIRED)
+file(GLOB AIW_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+set(AIW_SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
+file(MAKE_DIRECTORY ${AIW_SHADER_OUT})
+set(AIW_SHADER_HEADERS "")
+foreach(shader ${AIW_SHADER_SOURCES})
+  get_filename_component(shader_name ${shader} NAME_WE)
+  set(header ${AIW_SHADER_OUT}/${shader_name}.h)
+  add_custom_command(
+    OUTPUT ${header}
+    COMMAND ${AIW_GLSLANG} -V --target-env vulkan1.2 --depfile ${header}.d -I${CMAKE_SOURCE_DIR}/shaders/include
+            --vn ${shader_name}_spv -o ${header} ${shader}
+    DEPENDS ${shader}
+    DEPFILE ${header}.d
+    COMMENT "glslangValidator ${shader_name}.comp"
+    VERBATIM)
+  list(APPEND AIW_SHADER_HEADERS ${header})
+endforeach()
+add_custom_target(aiw_shaders DEPENDS ${AIW_SHADER_HEADERS})
+add_dependencies(aiw_lib aiw_shaders)
+target_include_directories(aiw_lib PRIVATE ${CMAKE_BINARY_DIR})  # "shaders/<name>.h"
+target_link_libraries(aiw_lib PUBLIC Vulkan::Vulkan)
+# ---- end of the Vulkan block ------------------------------------------------------------------------
 
 file(GLOB AIW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(aiw ${AIW_APP_SOURCES})

@@ -26,4 +26,14 @@ struct CompareCommand {
 void add_compare_command(CLI::App& app, CompareCommand& cmd);
 int run_compare(const CompareCommand& cmd);
 
+struct WrapCommand {
+  std::vector<std::string> inputs;  // anatomy manifests (.json) and OBJ files
+  std::string output, report, units;
+  double offset_mm = 4.0, close_mm = 6.0, smooth_mm = 0.0;
+  int resolution = 384, triangles = 20000, taubin = 10, threads = 0;
+  bool no_fill = false, quiet = false;
+};
+void add_wrap_command(CLI::App& app, WrapCommand& cmd);
+int run_wrap(const WrapCommand& cmd);
+
 }  // namespace aiw

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   aiw::add_bind_command(app, bind_cmd);
   aiw::CompareCommand compare_cmd;
   aiw::add_compare_command(app, compare_cmd);
+  aiw::WrapCommand wrap_cmd;
+  aiw::add_wrap_command(app, wrap_cmd);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("bind")) return aiw::run_bind(bind_cmd);
     if (app.got_subcommand("compare")) return aiw::run_compare(compare_cmd);
+    if (app.got_subcommand("wrap")) return aiw::run_wrap(wrap_cmd);
   } catch (const aiw::Error& e) {
     std::fprintf(stderr, "aiw: error: %s\n", e.what());
     return e.exit_code();

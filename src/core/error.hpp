@@ -11,6 +11,7 @@ enum class ErrorKind {
   Input = 3,     // an input file (glTF, OBJ, manifest) is missing, malformed or inconsistent
   Bind = 4,      // the input is well formed but the bind cannot be computed (a vertex no bone reaches, ...)
   Output = 5,    // the output could not be written
+  Device = 6,    // no usable Vulkan device, or the device failed (lost, out of memory, a limit too small)
   Internal = 70  // a bug: an invariant of aiw itself failed
 };
 

@@ -621,6 +621,13 @@ void collect_primitives(GltfDocument& doc) {
 
 }  // namespace
 
+std::vector<double> read_accessor_values(const tinygltf::Model& model, int index, const std::string& label,
+                                         int& components) {
+  AccessorValues v = read_accessor(model, index, label, "data");
+  components = v.components;
+  return std::move(v.values);
+}
+
 glm::dmat4 node_local_matrix(const tinygltf::Node& node) {
   if (node.matrix.size() == 16) return column_major_mat4(node.matrix.data());
   glm::dmat4 t(1.0), r(1.0), s(1.0);

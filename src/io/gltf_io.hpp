@@ -72,6 +72,11 @@ struct PrimitiveInfluences {
 void save_gltf(const GltfDocument& doc, const std::vector<PrimitiveInfluences>& influences,
                const std::string& out_path);
 
+// Every element of accessor `index` decoded to doubles (normalized integers scaled to [0,1]/[-1,1], sparse
+// values applied), `components` per element. Bounds-checked; throws aiw::Error(Input) naming `label`.
+std::vector<double> read_accessor_values(const tinygltf::Model& model, int index, const std::string& label,
+                                         int& components);
+
 // The local matrix of a node (matrix, or T*R*S), and every node's world matrix given local ones.
 glm::dmat4 node_local_matrix(const tinygltf::Node& node);
 std::vector<glm::dmat4> node_world_matrices(const GltfDocument& doc, const std::vector<glm::dmat4>& local);

@@ -1,0 +1,26 @@
+// Reads the distances of a group of bones at one voxel per skin vertex:
+// out[v * bones + b] = dist[b * stride + slot[v]], or UNREACHED where slot[v] is NOT_TRAVERSABLE.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "dispatch.glsl"
+#include "distance_bricks.glsl"
+
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) readonly buffer Dist { uint dist[]; };
+layout(std430, binding = 1) readonly buffer Slots { uint slot[]; };
+layout(std430, binding = 2) writeonly buffer Out { uint result[]; };
+
+layout(push_constant) uniform Push {
+  uint count;   // vertices * bones
+  uint bones;   // bones in this group
+  uint stride;  // slots per bone in dist
+} pc;
+
+void main() {
+  const uint i = linear_invocation_id();
+  if (i >= pc.count) return;
+  const uint v = i / pc.bones, b = i - v * pc.bones;
+  const uint s = slot[v];
+  result[i] = s == NOT_TRAVERSABLE ? UNREACHED : dist[b * pc.stride + s];
+}

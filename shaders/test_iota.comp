@@ -1,0 +1,20 @@
+// Test kernel of the Vulkan layer (tests/test_gpu_layer.cpp): out[i] = i * mul + add for i < count,
+// through linear_invocation_id(), so a 2D-split dispatch must still cover every element once.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "dispatch.glsl"
+
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) buffer Out { uint result[]; };
+
+layout(push_constant) uniform Push {
+  uint count;
+  uint mul;
+  uint add;
+} pc;
+
+void main() {
+  const uint i = linear_invocation_id();
+  if (i < pc.count) result[i] = i * pc.mul + pc.add;
+}

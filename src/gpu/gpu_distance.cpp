@@ -1,0 +1,311 @@
+// GPU anatomic distance (Eq. 1) by brick relaxation: host side of shaders/distance_*.comp.
+#include "gpu/gpu_distance.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <functional>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "gpu/brick_layout.hpp"
+#include "gpu/shaders.hpp"
+#include "gpu/vk_buffer.hpp"
+#include "gpu/vk_pipeline.hpp"
+
+namespace aiw {
+namespace {
+
+// Mirrors of shaders/include/distance_bricks.glsl.
+constexpr uint32_t kCtrlCount = 0, kCtrlArgs = 2, kCtrlOverflow = 8, kCtrlUpdatesTotal = 10, kCtrlVisitsTotal = 12,
+                   kCtrlHistory = 16;
+constexpr uint32_t kHistory = 64;                 // most passes per batch (one history word each)
+constexpr uint32_t kControlWords = kCtrlHistory + kHistory;
+constexpr uint32_t kLocalIterations = 8;          // update rounds per brick visit (<= 64, see the shader)
+constexpr uint32_t kMaxBonesPerGroup = 64;
+constexpr uint64_t kMaxPasses = 10'000'000;       // a guard only: the passes stop when nothing changes
+
+struct RelaxPush {
+  uint32_t parity, stamp, nbricks, nclasses, list_capacity, neighbors, local_iterations;
+};
+struct FinalizePush {
+  uint32_t parity, max_groups_x, history_index;
+};
+struct SeedPush {
+  uint32_t count;
+};
+struct SamplePush {
+  uint32_t count, bones, stride;
+};
+
+std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
+
+void check_inputs(const TraversalGraph& graph, int neighbors,
+                  const std::vector<std::vector<std::array<uint32_t, 3>>>& costs,
+                  const std::vector<std::vector<uint32_t>>& sources, uint32_t classes) {
+  neighbor_offsets(neighbors);  // throws Error(Usage) for anything but 6 or 26
+  if (costs.size() != sources.size())
+    fail(ErrorKind::Internal, "GPU distance: " + std::to_string(costs.size()) + " cost tables for " +
+                                  std::to_string(sources.size()) + " source lists");
+  for (size_t b = 0; b < costs.size(); ++b) {
+    if (costs[b].size() < classes) fail(ErrorKind::Internal, "GPU distance: a cost table misses muscle classes");
+    for (const auto& c : costs[b])
+      for (uint32_t x : c)
+        if (x < kDistanceUnits) fail(ErrorKind::Internal, "a step costs less than one voxel width");
+    for (uint32_t s : sources[b])
+      if (s >= graph.size()) fail(ErrorKind::Internal, "source voxel index out of range");
+  }
+}
+
+// Everything a solve keeps on the device across bone groups.
+struct Solver {
+  VulkanContext& ctx;
+  const TraversalGraph& graph;
+  int neighbors;
+  const std::vector<std::vector<std::array<uint32_t, 3>>>& costs;
+  const std::vector<std::vector<uint32_t>>& sources;
+  GpuDistanceStats& stats;
+
+  BrickLayout layout;
+  uint64_t stride = 0;  // slots per bone
+  uint32_t group_size = 0;
+  const ComputePipeline *relax = nullptr, *finalize = nullptr, *seed = nullptr;
+  Buffer slot_class, neighbor, control, costs_buf, lists, stamps, dist, seeds;
+
+  Solver(VulkanContext& c, const TraversalGraph& g, int n, const std::vector<std::vector<std::array<uint32_t, 3>>>& co,
+         const std::vector<std::vector<uint32_t>>& so, GpuDistanceStats& st)
+      : ctx(c), graph(g), neighbors(n), costs(co), sources(so), stats(st), layout(make_brick_layout(g)) {
+    check_inputs(graph, neighbors, costs, sources, layout.classes);
+    relax = &ctx.pipeline(shaders::distance_relax(), 7, sizeof(RelaxPush));
+    finalize = &ctx.pipeline(shaders::distance_finalize(), 1, sizeof(FinalizePush));
+    seed = &ctx.pipeline(shaders::distance_seed(), 2, sizeof(SeedPush));
+    if (relax->invocations_per_group() != kBrickVoxels)
+      fail(ErrorKind::Internal, "distance_relax.comp and brick_layout.hpp disagree on the brick size");
+
+    stride = uint64_t(layout.bricks) * kBrickVoxels;
+    const uint64_t range = ctx.info().max_storage_buffer_range;
+    const uint64_t per_bone = stride * 4;
+    if (per_bone > range)
+      fail(ErrorKind::Device, "the voxel graph (" + std::to_string(graph.size()) + " traversable voxels in " +
+                                  std::to_string(layout.bricks) + " bricks) needs " + mib(per_bone) +
+                                  " per bone on the GPU, more than the device binds at once (" + mib(range) +
+                                  "); lower the resolution or run the distance on the CPU");
+    group_size = uint32_t(std::min<uint64_t>({costs.size(), range / per_bone, kMaxBonesPerGroup}));
+    stats.bones = uint32_t(costs.size());
+    stats.bricks = layout.bricks;
+
+    slot_class = Buffer(ctx, layout.slot_class.size() * 4, MemoryUse::DeviceLocal, "voxel classes of the bricks");
+    slot_class.upload(layout.slot_class);
+    neighbor = Buffer(ctx, layout.neighbor.size() * 4, MemoryUse::DeviceLocal, "brick neighbour table");
+    neighbor.upload(layout.neighbor);
+    control = Buffer(ctx, kControlWords * 4, MemoryUse::HostVisible, "relaxation control words");
+    costs_buf = Buffer(ctx, uint64_t(group_size) * layout.classes * 16, MemoryUse::DeviceLocal, "step costs per bone");
+    const uint64_t capacity = uint64_t(group_size) * layout.bricks;
+    lists = Buffer(ctx, 2 * capacity * 4, MemoryUse::DeviceLocal, "active brick lists");
+    stamps = Buffer(ctx, capacity * 4, MemoryUse::DeviceLocal, "active brick stamps");
+    dist = Buffer(ctx, uint64_t(group_size) * per_bone, MemoryUse::DeviceLocal,
+                  "distance fields of " + std::to_string(group_size) + " bones");
+  }
+
+  uint32_t* control_words() const { return static_cast<uint32_t*>(control.mapped()); }
+
+  // Solves bones [first, first + count) into `dist` (bone b - first at slots [(b - first) * stride, ...)).
+  void solve_group(size_t first, uint32_t count) {
+    const uint32_t nbricks = layout.bricks;
+    // Step costs (uvec4 per bone and class).
+    std::vector<uint32_t> cost_words(size_t(count) * layout.classes * 4, 0);
+    for (uint32_t b = 0; b < count; ++b)
+      for (uint32_t c = 0; c < layout.classes; ++c)
+        for (int k = 0; k < 3; ++k) cost_words[(size_t(b) * layout.classes + c) * 4 + k] = costs[first + b][c][k];
+    costs_buf.upload(cost_words);
+
+    // Sources, and the first active list: the bricks holding a source and their neighbours.
+    std::vector<uint32_t> seed_index, initial;
+    std::vector<uint8_t> listed(nbricks);
+    for (uint32_t b = 0; b < count; ++b) {
+      std::fill(listed.begin(), listed.end(), 0);
+      for (uint32_t s : sources[first + b]) {
+        const uint32_t slot = layout.slot_of_compact[s];
+        seed_index.push_back(uint32_t(b * stride + slot));
+        const uint32_t brick = slot / kBrickVoxels;
+        for (int d = 0; d < 27; ++d) {
+          const int32_t n = layout.neighbor[size_t(brick) * 27 + d];
+          if (n >= 0 && !listed[n]) listed[n] = 1, initial.push_back(b * nbricks + uint32_t(n));
+        }
+      }
+    }
+    if (!seed_index.empty()) {
+      if (seeds.size() < seed_index.size() * 4)
+        seeds = Buffer(ctx, seed_index.size() * 4, MemoryUse::DeviceLocal, "source voxels");
+      seeds.upload(seed_index);
+    }
+    if (!initial.empty()) lists.upload(initial);
+    uint32_t* ctl = control_words();
+    std::memset(ctl, 0, kControlWords * 4);
+    const uint32_t max_x = ctx.info().max_workgroup_count[0];
+    const uint32_t n0 = uint32_t(initial.size());
+    ctl[kCtrlCount + 0] = n0;
+    ctl[kCtrlArgs + 0] = std::min(n0, max_x);
+    ctl[kCtrlArgs + 1] = n0 == 0 ? 1 : (n0 + std::min(n0, max_x) - 1) / std::min(n0, max_x);
+    ctl[kCtrlArgs + 2] = 1;
+    uint32_t current = n0;  // length of the list the next pass processes
+
+    CommandRecorder rec(ctx);
+    const uint64_t dist_bytes = uint64_t(count) * stride * 4;
+    rec.fill(dist, 0xFFFFFFFFu, 0, dist_bytes);
+    rec.fill(stamps, 0);
+    rec.barrier();
+    if (!seed_index.empty()) {
+      rec.dispatch(*seed, {BufferRange(dist, 0, dist_bytes), seeds}, SeedPush{uint32_t(seed_index.size())},
+                   seed_index.size());
+      rec.barrier();
+    }
+
+    if (current == 0) rec.submit_and_wait();  // no bone of the group has a source: only the fill
+
+    uint32_t parity = 0, stamp = 1, batch = 8;
+    uint64_t passes_here = 0;
+    const RelaxPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), uint32_t(neighbors),
+                         kLocalIterations};
+    while (current > 0) {
+      rec.timestamp();
+      for (uint32_t k = 0; k < batch; ++k) {
+        RelaxPush push = base;
+        push.parity = parity;
+        push.stamp = ++stamp;
+        rec.dispatch_indirect(*relax, {BufferRange(dist, 0, dist_bytes), slot_class, costs_buf, neighbor, lists, stamps, control},
+                              push, control, (kCtrlArgs + 3 * parity) * 4);
+        rec.barrier();
+        rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k}, 1);
+        rec.barrier();
+        parity ^= 1;
+      }
+      rec.timestamp();
+      rec.submit_and_wait();
+      stats.device_ms += rec.elapsed_ms();
+      for (uint32_t k = 0; k < batch && current > 0; ++k) {
+        stats.active_per_pass.push_back(current);
+        stats.max_active = std::max(stats.max_active, current);
+        ++stats.passes;
+        ++passes_here;
+        current = ctl[kCtrlHistory + k];
+      }
+      if (ctl[kCtrlOverflow])
+        fail(ErrorKind::Bind, "an anatomic distance overflowed the 32-bit fixed point; lower the resolution or beta");
+      if (passes_here > kMaxPasses) fail(ErrorKind::Internal, "GPU distance: the relaxation does not settle");
+      batch = std::min(batch * 2, kHistory);
+    }
+    stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
+    stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);
+    ++stats.bone_groups;
+  }
+
+  // Solves every group in turn and hands each to `done(first, count)` while its fields are in `dist`.
+  void run(const std::function<void(size_t, uint32_t)>& done) {
+    for (size_t first = 0; first < costs.size(); first += group_size) {
+      const uint32_t count = uint32_t(std::min<size_t>(group_size, costs.size() - first));
+      solve_group(first, count);
+      done(first, count);
+    }
+  }
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::string GpuDistanceStats::summary() const {
+  std::ostringstream s;
+  s << bones << " bones in " << bone_groups << " groups, " << bricks << " bricks: " << passes << " passes, "
+    << brick_visits << " brick visits (max " << max_active << " per pass), " << voxel_updates << " voxel updates, "
+    << device_ms << " ms on the device, " << wall_ms << " ms in all";
+  return s.str();
+}
+
+std::vector<std::vector<uint32_t>> anatomic_distance_gpu(
+    VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
+    const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
+    const std::vector<std::vector<uint32_t>>& sources_per_bone, GpuDistanceStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GpuDistanceStats local;
+  GpuDistanceStats& st = stats ? *stats : local;
+  st = {};
+  std::vector<std::vector<uint32_t>> out(class_costs_per_bone.size());
+  if (graph.size() == 0 || class_costs_per_bone.empty()) {
+    neighbor_offsets(neighbors);
+    if (class_costs_per_bone.size() != sources_per_bone.size())
+      fail(ErrorKind::Internal, "GPU distance: cost tables and source lists differ in number");
+    st.bones = uint32_t(out.size());
+    return out;
+  }
+  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st);
+  std::vector<uint32_t> field;
+  solver.run([&](size_t first, uint32_t count) {
+    field.resize(size_t(count) * solver.stride);
+    solver.dist.download(field.data(), field.size() * 4);
+    for (uint32_t b = 0; b < count; ++b) {
+      std::vector<uint32_t>& d = out[first + b];
+      d.resize(graph.size());
+      const uint32_t* f = field.data() + size_t(b) * solver.stride;
+      for (size_t c = 0; c < graph.size(); ++c) d[c] = f[solver.layout.slot_of_compact[c]];
+    }
+  });
+  st.wall_ms = ms_since(t0);
+  return out;
+}
+
+std::vector<uint32_t> anatomic_distance_gpu_sampled(
+    VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
+    const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
+    const std::vector<std::vector<uint32_t>>& sources_per_bone, const std::vector<int32_t>& sample_voxels,
+    GpuDistanceStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GpuDistanceStats local;
+  GpuDistanceStats& st = stats ? *stats : local;
+  st = {};
+  const size_t nb = class_costs_per_bone.size(), nv = sample_voxels.size();
+  std::vector<uint32_t> out(nv * nb, kUnreached);
+  for (int32_t s : sample_voxels)
+    if (s >= 0 && size_t(s) >= graph.size()) fail(ErrorKind::Internal, "sample voxel index out of range");
+  if (graph.size() == 0 || nb == 0 || nv == 0) {
+    neighbor_offsets(neighbors);
+    if (nb != sources_per_bone.size())
+      fail(ErrorKind::Internal, "GPU distance: cost tables and source lists differ in number");
+    st.bones = uint32_t(nb);
+    return out;
+  }
+  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st);
+  const ComputePipeline& sample = ctx.pipeline(shaders::distance_sample(), 3, sizeof(SamplePush));
+  std::vector<uint32_t> slots(nv);
+  for (size_t v = 0; v < nv; ++v)
+    slots[v] = sample_voxels[v] < 0 ? kNotTraversable : solver.layout.slot_of_compact[size_t(sample_voxels[v])];
+  // Vertices per read-back chunk: the result chunk and the slot range must each fit one binding.
+  const uint64_t range = ctx.info().max_storage_buffer_range;
+  const uint64_t chunk = std::max<uint64_t>(64, std::min<uint64_t>(nv, range / (4 * solver.group_size)) / 64 * 64);
+  Buffer slot_buf(ctx, nv * 4, MemoryUse::DeviceLocal, "sample voxels of the vertices");
+  slot_buf.upload(slots);
+  Buffer result(ctx, std::min<uint64_t>(chunk, nv) * solver.group_size * 4, MemoryUse::DeviceLocal,
+                "sampled distances");
+  std::vector<uint32_t> host;
+  solver.run([&](size_t first, uint32_t count) {
+    for (uint64_t v0 = 0; v0 < nv; v0 += chunk) {
+      const uint64_t n = std::min<uint64_t>(chunk, nv - v0);
+      CommandRecorder rec(ctx);
+      rec.dispatch(sample,
+                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), BufferRange(slot_buf, v0 * 4, n * 4),
+                    BufferRange(result, 0, n * count * 4)},
+                   SamplePush{uint32_t(n * count), count, uint32_t(solver.stride)}, n * count);
+      rec.submit_and_wait();
+      host.resize(n * count);
+      result.download(host.data(), host.size() * 4);
+      for (uint64_t v = 0; v < n; ++v)
+        for (uint32_t b = 0; b < count; ++b) out[(v0 + v) * nb + first + b] = host[v * count + b];
+    }
+  });
+  st.wall_ms = ms_since(t0);
+  return out;
+}
+
+}  // namespace aiw
