@@ -2,10 +2,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "gpu/vk_context.hpp"
 
 namespace aiw {
 
@@ -36,6 +38,12 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->delimiter(',');
   b->add_option("--exclude-joints", cmd.exclude_joints, "joints never to weight (comma-separated globs)")
       ->delimiter(',');
+  b->add_option("--device", cmd.device,
+                "where the heavy stages run: auto (a Vulkan device when there is one), gpu, or cpu (the reference)")
+      ->default_val("auto")
+      ->check(CLI::IsMember({"auto", "gpu", "cpu"}));
+  b->add_flag("--verify", cmd.verify,
+              "run the Vulkan path and the CPU reference and fail, naming the first differing voxel, if they disagree");
   b->add_option("--threads", cmd.options.threads, "worker threads (0: all cores)")->default_val(0);
   b->add_option("--report", cmd.report, "write a JSON report: grid, voxel counts, bones, stage timings, warnings");
   b->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
@@ -45,6 +53,25 @@ static void check_output_path(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext != ".glb" && ext != ".gltf")
     fail(ErrorKind::Usage, "output " + path + " must end in .glb or .gltf");
+}
+
+// The Vulkan device of --device auto|gpu (nullptr for the CPU reference). auto falls back to the CPU
+// with a note when there is no device; gpu makes that an error.
+static std::unique_ptr<VulkanContext> open_device(const BindCommand& cmd, Progress& progress) {
+  if (cmd.device == "cpu") {
+    if (cmd.verify) fail(ErrorKind::Usage, "--verify compares the Vulkan path with the CPU; it needs --device auto or gpu");
+    return nullptr;
+  }
+  std::string why;
+  if (!vulkan_available(&why)) {
+    if (cmd.device == "gpu" || cmd.verify)
+      fail(ErrorKind::Device, std::string(cmd.verify ? "--verify" : "--device gpu") + ": no Vulkan device: " + why);
+    progress.note("no Vulkan device (" + why + "); using the CPU reference");
+    return nullptr;
+  }
+  auto ctx = std::make_unique<VulkanContext>();
+  progress.note("device: " + ctx->info().name + " (" + ctx->info().type + ")");
+  return ctx;
 }
 
 int run_bind(const BindCommand& cmd) {
@@ -64,7 +91,16 @@ int run_bind(const BindCommand& cmd) {
     anatomy = load_anatomy(cmd.anatomy, doc);
     progress.end();
   }
+  std::unique_ptr<VulkanContext> gpu = open_device(cmd, progress);
+  opt.gpu = gpu.get();
+  opt.verify = cmd.verify;
   BindResult result = bind(doc, cmd.anatomy.empty() ? nullptr : &anatomy, opt, progress);
+  if (gpu) {
+    const DeviceInfo& info = gpu->info();
+    result.report["device"] = {{"path", "gpu"}, {"name", info.name}, {"type", info.type}, {"driver", info.driver}};
+  } else {
+    result.report["device"] = {{"path", "cpu"}};
+  }
 
   progress.stage("write " + cmd.output);
   save_gltf(doc, result.influences, cmd.output);

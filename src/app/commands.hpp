@@ -12,6 +12,8 @@ struct BindCommand {
   std::string input, output, anatomy, report;
   BindOptions options;
   std::vector<std::string> include_joints, exclude_joints;
+  std::string device = "auto";  // auto | gpu | cpu
+  bool verify = false;
   bool quiet = false;
 };
 void add_bind_command(CLI::App& app, BindCommand& cmd);

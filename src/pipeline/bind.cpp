@@ -14,6 +14,7 @@
 #include "cpu/anatomic_distance.hpp"
 #include "cpu/voxelize.hpp"
 #include "pipeline/sampling.hpp"
+#include "pipeline/solve.hpp"
 #include "pipeline/sources.hpp"
 #include "rig/bind_pose.hpp"
 
@@ -82,28 +83,6 @@ struct SolveBone {
   int anatomy_index = -1;
   std::vector<uint32_t> sources;
 };
-
-// Runs fn(i) for i in [0, n) on `threads` workers.
-template <class Fn>
-void parallel_for(size_t n, int threads, Fn fn) {
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      for (size_t i; (i = next++) < n;) {
-        try {
-          fn(i);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
 
 nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy* anatomy, const BindOptions& opt,
                          Progress& progress, std::vector<PrimitiveInfluences>& influences,
@@ -271,27 +250,34 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
   progress.stage(skin_label + ": anatomic distance for " + std::to_string(bones.size()) + " bones (" +
                  std::to_string(graph.size()) + " voxels, " + std::to_string(opt.neighbors) + " neighbours)");
   const size_t nv = welded.mesh.positions.size(), nb = bones.size();
-  std::vector<double> dist(nv * nb, std::numeric_limits<double>::infinity());
-  std::vector<size_t> reached(nb, 0);
-  std::atomic<size_t> finished{0};
-  parallel_for(nb, threads, [&](size_t b) {
-    DistanceProblem prob;
-    prob.graph = &graph;
-    prob.neighbors = opt.neighbors;
+  SolveInput solve;
+  solve.graph = &graph;
+  solve.neighbors = opt.neighbors;
+  solve.sample = sample;
+  solve.threads = threads;
+  std::vector<std::string> bone_names;
+  for (const auto& b : bones) {
     std::vector<double> beta_row(anatomy ? anatomy->muscles.size() : 0, 0.0);
-    if (bones[b].anatomic) beta_row = anatomy->beta[bones[b].anatomy_index];
-    prob.class_costs = class_step_costs(classes, beta_row);
-    prob.sources = bones[b].sources;
-    const std::vector<uint32_t> d = anatomic_distance_dijkstra(prob);
-    reached[b] = size_t(std::count_if(d.begin(), d.end(), [](uint32_t x) { return x != kUnreached; }));
-    for (size_t v = 0; v < nv; ++v) {
-      if (sample[v] < 0 || d[sample[v]] == kUnreached) continue;
-      const glm::dvec3 centre = grid.center(grid.coord(graph.voxel_of_compact[sample[v]]));
-      dist[v * nb + b] = double(d[sample[v]]) / kDistanceUnits +
-                         glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
+    if (b.anatomic) beta_row = anatomy->beta[b.anatomy_index];
+    solve.costs.push_back(class_step_costs(classes, beta_row));
+    solve.sources.push_back(b.sources);
+    bone_names.push_back(skin.joints[b.joint].name);
+  }
+  const SolveOutput solved = opt.gpu == nullptr ? solve_distances_cpu(solve, progress)
+                             : opt.verify       ? verify_distances(*opt.gpu, solve, bone_names, progress)
+                                                : solve_distances_gpu(*opt.gpu, solve, progress);
+  rep["distance"] = solved.stats;
+  std::vector<double> dist(nv * nb, std::numeric_limits<double>::infinity());
+  for (size_t v = 0; v < nv; ++v) {
+    if (sample[v] < 0) continue;
+    const glm::dvec3 centre = grid.center(grid.coord(graph.voxel_of_compact[size_t(sample[v])]));
+    const double offset = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
+    for (size_t b = 0; b < nb; ++b) {
+      const uint32_t d = solved.sampled[v * nb + b];
+      if (d != kUnreached) dist[v * nb + b] = double(d) / kDistanceUnits + offset;
     }
-    progress.update(double(++finished) / double(nb));
-  });
+  }
+  const std::vector<int64_t>& reached = solved.reached;
   progress.end();
 
   // Stage: weights (Eq. 2) and scatter to the primitives.
@@ -322,7 +308,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
     bj.push_back({{"joint", bones[b].joint},
                   {"name", skin.joints[bones[b].joint].name},
                   {"sources", bones[b].sources.size()},
-                  {"reached_voxels", reached[b]},
+                  {"reached_voxels", reached[b] >= 0 ? nlohmann::json(reached[b]) : nlohmann::json()},
                   {"weighted_vertices", per_bone_vertices[b]},
                   {"mode", bones[b].anatomic ? "AIW" : "GVB"}});
   rep["joints"] = jointsj;
@@ -352,7 +338,8 @@ BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptio
                               {"alpha", opt.weights.alpha},
                               {"max_influences", opt.weights.max_influences},
                               {"prune", opt.weights.prune},
-                              {"device", "cpu"}};
+                              {"device", opt.gpu ? "gpu" : "cpu"},
+                              {"verify", opt.verify}};
   return result;
 }
 

@@ -19,12 +19,16 @@
 
 namespace aiw {
 
+class VulkanContext;
+
 struct BindOptions {
   int resolution = 256;  // voxels along the longest axis of a skin's bounding box
   int neighbors = 26;    // 26 or 6
   WeightOptions weights;
   JointRules joints;
   int threads = 0;  // 0: one per hardware thread
+  VulkanContext* gpu = nullptr;  // the Vulkan device for the heavy stages; nullptr: the CPU reference
+  bool verify = false;           // with gpu: also run the CPU reference and fail on any difference
 };
 
 struct BindResult {

@@ -1,0 +1,111 @@
+#include "pipeline/solve.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include "core/error.hpp"
+#include "gpu/gpu_distance.hpp"
+
+namespace aiw {
+namespace {
+
+// Runs fn(i) for i in [0, n) on `threads` workers; rethrows the first exception.
+template <class Fn>
+void parallel_for(size_t n, int threads, Fn fn) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t)
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < n;) {
+        try {
+          fn(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+DistanceProblem problem(const SolveInput& in, size_t bone) {
+  DistanceProblem p;
+  p.graph = in.graph;
+  p.neighbors = in.neighbors;
+  p.class_costs = in.costs[bone];
+  p.sources = in.sources[bone];
+  return p;
+}
+
+size_t count_reached(const std::vector<uint32_t>& d) {
+  return size_t(std::count_if(d.begin(), d.end(), [](uint32_t x) { return x != kUnreached; }));
+}
+
+}  // namespace
+
+SolveOutput solve_distances_cpu(const SolveInput& in, Progress& progress) {
+  const size_t nb = in.sources.size(), nv = in.sample.size();
+  SolveOutput out;
+  out.sampled.assign(nv * nb, kUnreached);
+  out.reached.assign(nb, 0);
+  std::atomic<size_t> finished{0};
+  parallel_for(nb, in.threads, [&](size_t b) {
+    const std::vector<uint32_t> d = anatomic_distance_dijkstra(problem(in, b));
+    out.reached[b] = int64_t(count_reached(d));
+    for (size_t v = 0; v < nv; ++v)
+      if (in.sample[v] >= 0) out.sampled[v * nb + b] = d[size_t(in.sample[v])];
+    progress.update(double(++finished) / double(nb));
+  });
+  out.stats = {{"path", "cpu"}, {"algorithm", "Dijkstra (bucket queue)"}, {"threads", in.threads}};
+  return out;
+}
+
+SolveOutput solve_distances_gpu(VulkanContext& ctx, const SolveInput& in, Progress& progress) {
+  (void)progress;
+  GpuDistanceStats stats;
+  SolveOutput out;
+  out.sampled = anatomic_distance_gpu_sampled(ctx, *in.graph, in.neighbors, in.costs, in.sources, in.sample, &stats);
+  out.reached.assign(in.sources.size(), -1);
+  out.stats = {{"path", "gpu"},
+               {"algorithm", "brick relaxation"},
+               {"bone_groups", stats.bone_groups},
+               {"bricks", stats.bricks},
+               {"passes", stats.passes},
+               {"brick_visits", stats.brick_visits},
+               {"voxel_updates", stats.voxel_updates},
+               {"max_active", stats.max_active},
+               {"device_ms", stats.device_ms},
+               {"wall_ms", stats.wall_ms}};
+  return out;
+}
+
+SolveOutput verify_distances(VulkanContext& ctx, const SolveInput& in, const std::vector<std::string>& names,
+                             Progress& progress) {
+  SolveOutput cpu = solve_distances_cpu(in, progress);
+  GpuDistanceStats stats;
+  const auto fields = anatomic_distance_gpu(ctx, *in.graph, in.neighbors, in.costs, in.sources, &stats);
+  const TraversalGraph& g = *in.graph;
+  for (size_t b = 0; b < in.sources.size(); ++b) {
+    const std::vector<uint32_t> ref = anatomic_distance_dijkstra(problem(in, b));
+    for (size_t i = 0; i < ref.size(); ++i) {
+      if (fields[b][i] == ref[i]) continue;
+      const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[i]);
+      auto show = [](uint32_t x) { return x == kUnreached ? std::string("unreached") : std::to_string(x); };
+      fail(ErrorKind::Internal, "--verify: the GPU and CPU anatomic distances differ for bone '" + names[b] +
+                                    "' at voxel (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                                    std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " + show(ref[i]) +
+                                    " (fixed-point units, " + std::to_string(kDistanceUnits) + " per voxel)");
+    }
+  }
+  cpu.stats["verified"] = "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone";
+  cpu.stats["gpu_passes"] = stats.passes;
+  cpu.stats["gpu_device_ms"] = stats.device_ms;
+  return cpu;
+}
+
+}  // namespace aiw
