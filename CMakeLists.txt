@@ -26,24 +26,27 @@ file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/cpu/*.cpp
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
   ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/gpu/*.cpp)
+  ${CMAKE_SOURCE_DIR}/src/gpu/*.cpp ${CMAKE_SOURCE_DIR}/src/render/*.cpp)
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
 target_link_libraries(aiw_lib PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(aiw_lib PUBLIC GLM_FORCE_XYZW_ONLY AIW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# ---- Vulkan compute layer (src/gpu) and shaders (shaders/*.comp) ---------------------------------
-# Each shaders/<name>.comp is compiled at build time to SPIR-V in a header <build>/shaders/<name>.h
-# (array <name>_spv), included only by src/gpu/shaders.cpp. Nothing generated lands in the source tree.
+# ---- Vulkan compute layer (src/gpu) and shaders (shaders/*.comp, *.vert, *.frag) ------------------
+# Each shaders/<name>.comp|vert|frag is compiled at build time to SPIR-V in a header <build>/shaders/<name>.h
+# (array <name>_spv), included only by src/gpu/shaders.cpp and src/gpu/shaders_render.cpp (so <name>
+# must be unique across the three extensions). Nothing generated lands in the source tree.
 find_package(Vulkan REQUIRED)
 find_program(AIW_GLSLANG glslangValidator REQUIRED)
-file(GLOB AIW_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+file(GLOB AIW_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp
+     ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag)
 set(AIW_SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${AIW_SHADER_OUT})
 set(AIW_SHADER_HEADERS "")
 foreach(shader ${AIW_SHADER_SOURCES})
   get_filename_component(shader_name ${shader} NAME_WE)
+  get_filename_component(shader_file ${shader} NAME)
   set(header ${AIW_SHADER_OUT}/${shader_name}.h)
   add_custom_command(
     OUTPUT ${header}
@@ -51,7 +54,7 @@ foreach(shader ${AIW_SHADER_SOURCES})
             --vn ${shader_name}_spv -o ${header} ${shader}
     DEPENDS ${shader}
     DEPFILE ${header}.d
-    COMMENT "glslangValidator ${shader_name}.comp"
+    COMMENT "glslangValidator ${shader_file}"
     VERBATIM)
   list(APPEND AIW_SHADER_HEADERS ${header})
 endforeach()
@@ -86,4 +89,14 @@ if(AIW_BUILD_BENCHMARKS)
     add_executable(aiw_bench ${AIW_BENCH_SOURCES})
     target_link_libraries(aiw_bench PRIVATE aiw_lib)
   endif()
+endif()
+
+# ---- The BodyParts3D shoulder example (examples/shoulder/): aiw_shoulder prepare | build | measure ----
+# `prepare` (re-making the bundled meshes from ../shared/data) needs meshoptimizer; build and measure do not.
+add_executable(aiw_shoulder ${CMAKE_SOURCE_DIR}/examples/shoulder/shoulder_tool.cpp)
+target_link_libraries(aiw_shoulder PRIVATE aiw_lib CLI11::CLI11)
+find_package(meshoptimizer QUIET)
+if(meshoptimizer_FOUND)
+  target_link_libraries(aiw_shoulder PRIVATE meshoptimizer::meshoptimizer)
+  target_compile_definitions(aiw_shoulder PRIVATE AIW_HAVE_MESHOPTIMIZER)
 endif()

@@ -40,9 +40,11 @@ layout(push_constant) uniform Push {
   uint list_capacity;
   uint neighbors;         // 26 or 6
   uint local_iterations;  // at most this many update rounds per visit
+  uint lower_bounds;      // index in costs of bone 0's cheapest step per kind (over all classes)
 } pc;
 
 shared uint sd[HALO_VOXELS];
+shared uint s_traversable[HALO_VOXELS];
 shared uint s_changed[2];
 shared uint s_dirs;
 shared uint s_updates;
@@ -84,12 +86,15 @@ void main() {
     const int dy = hy < 0 ? -1 : (hy >= BRICK ? 1 : 0);
     const int dz = hz < 0 ? -1 : (hz >= BRICK ? 1 : 0);
     const int nb = brick_neighbor[brick * 27 + uint((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1))];
-    uint value = UNREACHED;
+    uint value = UNREACHED, traversable = 0;
     if (nb >= 0) {
-      const uint local = uint(hx - dx * BRICK) + BRICK * (uint(hy - dy * BRICK) + BRICK * uint(hz - dz * BRICK));
-      value = load_relaxed(base + uint(nb) * BRICK_VOXELS + local);
+      const uint slot = uint(nb) * BRICK_VOXELS + uint(hx - dx * BRICK) +
+                        BRICK * (uint(hy - dy * BRICK) + BRICK * uint(hz - dz * BRICK));
+      value = load_relaxed(base + slot);
+      traversable = slot_class[slot] != NOT_TRAVERSABLE ? 1 : 0;
     }
     sd[h] = value;
+    s_traversable[h] = traversable;
   }
   const uint cls = slot_class[brick * BRICK_VOXELS + lid];
   const bool traversable = cls != NOT_TRAVERSABLE;
@@ -101,6 +106,7 @@ void main() {
   uint mine = start;
   bool overflow = false;
   bool settled = false;
+  uint rounds = 0;
   const uint X = 1, Y = HALO, Z = HALO * HALO;
   for (uint it = 0; it < pc.local_iterations; ++it) {
     uint best = UNREACHED;
@@ -125,26 +131,40 @@ void main() {
     barrier();  // every write of this round is visible
     const bool changed = s_changed[it & 1] != 0;
     if (lid == 0) s_changed[(it + 1) & 1] = 0;  // read next after two more barriers
+    rounds = it + 1;
     if (!changed) {
       settled = true;
       break;
     }
   }
+  if (lid == 0) atomicAdd(control[14], rounds);
 
   // Write back and mark the bricks that see the improved voxels.
   if (mine < start) {
     atomicStore(dist[base + brick * BRICK_VOXELS + lid], mine, gl_ScopeDevice, gl_StorageSemanticsBuffer,
                 gl_SemanticsRelaxed);
     atomicAdd(s_updates, 1);
+    // A neighbouring brick needs a visit only if this voxel's new value can lower one of its
+    // voxels: mine + (cheapest step of that kind) < the value that voxel had when loaded (its value
+    // now is no larger, so skipping is safe).
+    const uvec3 lb = costs[pc.lower_bounds + bone].xyz;
     const int x0 = vx == 0 ? -1 : 0, x1 = vx == BRICK - 1 ? 1 : 0;
     const int y0 = vy == 0 ? -1 : 0, y1 = vy == BRICK - 1 ? 1 : 0;
     const int z0 = vz == 0 ? -1 : 0, z1 = vz == BRICK - 1 ? 1 : 0;
     uint bits = 0;
-    for (int dz = z0; dz <= z1; ++dz)
-      for (int dy = y0; dy <= y1; ++dy)
-        for (int dx = x0; dx <= x1; ++dx) {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
           const int n = abs(dx) + abs(dy) + abs(dz);
-          if (n == 1 || (n > 1 && pc.neighbors == 26)) bits |= 1u << uint((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1));
+          if (n == 0 || (n > 1 && pc.neighbors != 26)) continue;
+          // the brick holding the neighbour: offsets that leave this brick along an axis
+          const int bx = (dx == x0 && x0 != 0) || (dx == x1 && x1 != 0) ? dx : 0;
+          const int by = (dy == y0 && y0 != 0) || (dy == y1 && y1 != 0) ? dy : 0;
+          const int bz = (dz == z0 && z0 != 0) || (dz == z1 && z1 != 0) ? dz : 0;
+          if (bx == 0 && by == 0 && bz == 0) continue;
+          const uint h = uint(int(me) + dx + int(X) * dy + int(Y * HALO) * dz);
+          const uint step = n == 1 ? lb.x : (n == 2 ? lb.y : lb.z);
+          if (s_traversable[h] != 0 && mine + step < sd[h]) bits |= 1u << uint((bx + 1) + 3 * (by + 1) + 9 * (bz + 1));
         }
     if (bits != 0) atomicOr(s_dirs, bits);
   }

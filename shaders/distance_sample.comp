@@ -5,7 +5,8 @@
 #include "dispatch.glsl"
 #include "distance_bricks.glsl"
 
-layout(local_size_x = 64) in;
+#define LOCAL_SIZE 64
+layout(local_size_x = LOCAL_SIZE) in;
 
 layout(std430, binding = 0) readonly buffer Dist { uint dist[]; };
 layout(std430, binding = 1) readonly buffer Slots { uint slot[]; };
@@ -18,7 +19,7 @@ layout(push_constant) uniform Push {
 } pc;
 
 void main() {
-  const uint i = linear_invocation_id();
+  const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i >= pc.count) return;
   const uint v = i / pc.bones, b = i - v * pc.bones;
   const uint s = slot[v];

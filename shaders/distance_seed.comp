@@ -3,7 +3,8 @@
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
 
-layout(local_size_x = 64) in;
+#define LOCAL_SIZE 64
+layout(local_size_x = LOCAL_SIZE) in;
 
 layout(std430, binding = 0) buffer Dist { uint dist[]; };
 layout(std430, binding = 1) readonly buffer Index { uint index[]; };
@@ -11,6 +12,6 @@ layout(std430, binding = 1) readonly buffer Index { uint index[]; };
 layout(push_constant) uniform Push { uint count; } pc;
 
 void main() {
-  const uint i = linear_invocation_id();
+  const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i < pc.count) dist[index[i]] = 0;
 }

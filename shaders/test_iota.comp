@@ -1,10 +1,11 @@
 // Test kernel of the Vulkan layer (tests/test_gpu_layer.cpp): out[i] = i * mul + add for i < count,
-// through linear_invocation_id(), so a 2D-split dispatch must still cover every element once.
+// through linear_invocation_id(LOCAL_SIZE), so a 2D-split dispatch must still cover every element once.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
 
-layout(local_size_x = 64) in;
+#define LOCAL_SIZE 64
+layout(local_size_x = LOCAL_SIZE) in;
 
 layout(std430, binding = 0) buffer Out { uint result[]; };
 
@@ -15,6 +16,6 @@ layout(push_constant) uniform Push {
 } pc;
 
 void main() {
-  const uint i = linear_invocation_id();
+  const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i < pc.count) result[i] = i * pc.mul + pc.add;
 }

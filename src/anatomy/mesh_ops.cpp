@@ -333,9 +333,9 @@ TriMesh convex_hull(const std::vector<glm::dvec3>& input) {
       faces.push_back(f);
     }
     // Drop dead faces now and then to keep the scan short.
-    if (faces.size() > 4096 && faces.size() > 4 * std::count_if(faces.begin(), faces.end(), [](const Face& f) {
+    if (faces.size() > 4096 && faces.size() > 4 * size_t(std::count_if(faces.begin(), faces.end(), [](const Face& f) {
           return f.alive;
-        }))
+        })))
       faces.erase(std::remove_if(faces.begin(), faces.end(), [](const Face& f) { return !f.alive; }), faces.end());
   }
   TriMesh hull;

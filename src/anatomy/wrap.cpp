@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "anatomy/decimate.hpp"
 #include "anatomy/isosurface.hpp"
 #include "anatomy/mesh_ops.hpp"
 #include "anatomy/parallel.hpp"
@@ -91,6 +92,36 @@ TriMesh surface_of_solid(const SolidGrid& s, double offset, double smoothing, do
         samples[coarse.index(x, y, int(z))] = sample_trilinear(s.block, field, p);
       }
   });
+  // Pockets: outside samples that the border cannot reach through outside samples would give inner,
+  // inward-facing surfaces (a void deeper than the offset behind a channel that the offset closes).
+  // Connectivity is that of the tetrahedra's edges, the 14 neighbours (+-) of the Freudenthal split.
+  {
+    std::vector<uint8_t> reached(samples.size(), 0);
+    std::vector<size_t> stack;
+    const glm::ivec3 d = coarse.dims;
+    for (int z = 0; z < d.z; ++z)
+      for (int y = 0; y < d.y; ++y)
+        for (int x = 0; x < d.x; ++x)
+          if (x == 0 || y == 0 || z == 0 || x == d.x - 1 || y == d.y - 1 || z == d.z - 1) {
+            const size_t i = coarse.index(x, y, z);
+            reached[i] = 1, stack.push_back(i);
+          }
+    static const int kSteps[7][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      const int x = int(i % size_t(d.x)), y = int(i / size_t(d.x) % size_t(d.y)), z = int(i / (size_t(d.x) * size_t(d.y)));
+      for (const auto& st : kSteps)
+        for (int sign : {1, -1}) {
+          const int nx = x + sign * st[0], ny = y + sign * st[1], nz = z + sign * st[2];
+          if (nx < 0 || ny < 0 || nz < 0 || nx >= d.x || ny >= d.y || nz >= d.z) continue;
+          const size_t j = coarse.index(nx, ny, nz);
+          if (!reached[j] && samples[j] >= 0.0f) reached[j] = 1, stack.push_back(j);
+        }
+    }
+    for (size_t i = 0; i < samples.size(); ++i)
+      if (!reached[i] && samples[i] >= 0.0f) samples[i] = -1e-6f * float(step);
+  }
   TriMesh mesh = marching_tetrahedra(coarse, samples, first, step, 0.0f);
   if (taubin_iterations > 0) taubin_smooth(mesh, taubin_iterations);
   return mesh;
@@ -142,19 +173,22 @@ WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& op
       " voxels; filled cavities: +" + std::to_string(filled) + " (" + fmt(seconds_since(t), 2) + " s)");
 
   t = Clock::now();
-  double step = h;
-  TriMesh mesh;
-  if (opt.target_triangles > 0) {
-    // Triangle counts scale as 1/step^2: one trial extraction, then the corrected step.
-    const double trial = 2 * h;
-    const TriMesh probe = surface_of_solid(s, opt.offset, sigma, trial, 0, opt.threads);
-    step = std::max(h / 2, trial * std::sqrt(double(std::max<size_t>(probe.triangles.size(), 1)) / opt.target_triangles));
+  // Extract densely (every 2 fine voxels), smooth, then decimate to the target: the quadric decimator
+  // keeps detail where the surface bends and keeps it a closed manifold.
+  const double step = 2 * h;
+  TriMesh mesh = surface_of_solid(s, opt.offset, sigma, step, opt.taubin_iterations, opt.threads);
+  const size_t dense = mesh.triangles.size();
+  say("surface at offset " + fmt(opt.offset) + ", sampled every " + fmt(step) + ": " + std::to_string(dense) +
+      " triangles (" + fmt(seconds_since(t), 2) + " s)");
+  if (opt.target_triangles > 0 && dense > size_t(opt.target_triangles)) {
+    t = Clock::now();
+    mesh = decimate_quadric(mesh, size_t(opt.target_triangles));
+    say("decimated to " + std::to_string(mesh.triangles.size()) + " triangles (" + fmt(seconds_since(t), 2) + " s)");
   }
-  mesh = surface_of_solid(s, opt.offset, sigma, step, opt.taubin_iterations, opt.threads);
+  rep["dense_triangles"] = dense;
   const EdgeTopology topo = edge_topology(mesh);
-  say("surface at offset " + fmt(opt.offset) + ", sampled every " + fmt(step) + ": " +
-      std::to_string(mesh.triangles.size()) + " triangles, " + std::to_string(topo.components) + " component(s)" +
-      (topo.closed_manifold() ? ", closed manifold" : ", NOT a closed manifold") + " (" + fmt(seconds_since(t), 2) + " s)");
+  say("skin: " + std::to_string(mesh.triangles.size()) + " triangles, " + std::to_string(topo.components) +
+      " component(s)" + (topo.closed_manifold() ? ", closed manifold" : ", NOT a closed manifold"));
   if (!topo.closed_manifold())
     fail(ErrorKind::Internal, "wrap: the extracted surface is not a closed manifold (" +
                                   std::to_string(topo.boundary_edges) + " boundary, " +

@@ -7,9 +7,11 @@
 //      transforms, so the structuring element is a ball);
 //   3. fill enclosed cavities (empty voxels that the grid's border cannot reach);
 //   4. signed distance to the solid minus `offset`, blurred by a Gaussian of σ = `smoothing`;
-//   5. marching tetrahedra on that field, sampled at a step chosen to give about `target_triangles`
-//      triangles (a closed, oriented 2-manifold by construction, see isosurface.hpp);
-//   6. light Taubin smoothing (`taubin_iterations` λ|μ pairs), which keeps the volume.
+//   5. marching tetrahedra on that field, sampled every two fine voxels (a closed, oriented 2-manifold
+//      by construction, see isosurface.hpp);
+//   6. light Taubin smoothing (`taubin_iterations` λ|μ pairs), which keeps the volume;
+//   7. quadric edge-collapse decimation to about `target_triangles` (decimate.hpp: stays a closed
+//      manifold, flips no triangle).
 // All lengths are in the units of the input meshes.
 #pragma once
 #include <functional>
@@ -28,7 +30,7 @@ struct WrapOptions {
   double close_radius = 6.0;    // closing radius; 0: none
   int resolution = 384;         // fine voxels along the longest axis of the union's bounding box
   double smoothing = 0.0;       // Gaussian σ of the field; 0: automatic, max(one fine voxel, offset / 2)
-  int target_triangles = 20000; // about this many output triangles; 0: sample at the fine voxel width
+  int target_triangles = 20000; // decimate to about this many triangles; 0: keep the dense surface
   int taubin_iterations = 10;
   bool fill_cavities = true;
   int threads = 0;              // 0: one per hardware thread
@@ -57,7 +59,7 @@ struct WrapResult {
   nlohmann::json report;  // grid, voxel counts, step, triangles, topology, volume, area, timings
 };
 
-// Steps 1-6. `log`, when given, receives one line per stage. Throws aiw::Error(Input) for no input
+// Steps 1-7. `log`, when given, receives one line per stage. Throws aiw::Error(Input) for no input
 // triangles or bad options, and Error(Internal) if the result is not a closed manifold.
 WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& options,
                        const std::function<void(const std::string&)>& log = {});

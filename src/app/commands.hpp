@@ -21,6 +21,7 @@ int run_bind(const BindCommand& cmd);
 
 struct CompareCommand {
   std::string a, b, json;
+  std::string side_by_side;  // --side-by-side OUT.png: both weight sets' dominant bones on one pose
   int poses = 20;
   double max_angle = 35.0;
   unsigned seed = 1;
@@ -37,5 +38,14 @@ struct WrapCommand {
 };
 void add_wrap_command(CLI::App& app, WrapCommand& cmd);
 int run_wrap(const WrapCommand& cmd);
+
+struct PreviewCommand {
+  std::string input, output, view = "front", animation, pose, color, bone, size = "240x320", title;
+  double time = -1.0;  // < 0: not given
+  int frames = 0;      // 0: not given
+  int supersample = 2;
+};
+void add_preview_command(CLI::App& app, PreviewCommand& cmd);
+int run_preview(const PreviewCommand& cmd);
 
 }  // namespace aiw

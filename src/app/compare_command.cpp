@@ -1,9 +1,11 @@
 // `aiw compare A B`: how far two weight sets on the same mesh are apart (see pipeline/compare.hpp).
 #include <cstdio>
+#include <filesystem>
 
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "pipeline/compare.hpp"
+#include "render/preview.hpp"
 
 namespace aiw {
 
@@ -19,6 +21,8 @@ void add_compare_command(CLI::App& app, CompareCommand& cmd) {
       ->check(CLI::Range(0.0, 180.0));
   c->add_option("--seed", cmd.seed, "random seed of the poses")->default_val(1);
   c->add_option("--json", cmd.json, "also write the scores as JSON to this file");
+  c->add_option("--side-by-side", cmd.side_by_side,
+                "also draw both weight sets (dominant bone, front and side) on one pose of a's skeleton to this PNG");
 }
 
 int run_compare(const CompareCommand& cmd) {
@@ -42,6 +46,22 @@ int run_compare(const CompareCommand& cmd) {
     j["max_angle_degrees"] = o.max_angle_degrees;
     j["seed"] = o.seed;
     write_file_atomically(cmd.json, j.dump(2) + "\n");
+  }
+  if (!cmd.side_by_side.empty()) {
+    // The same pose for both: a's first animation half-way through, else a's rest pose.
+    PreviewOptions p;
+    p.views = {View::Front, View::Side};
+    p.color = PreviewColor::Dominant;
+    if (!a.model.animations.empty()) {
+      const auto [t0, t1] = pose_time_range(a, 0);
+      p.animation = "0";
+      p.time = 0.5 * (t0 + t1);
+    }
+    const std::string na = std::filesystem::path(cmd.a).filename().string();
+    const std::string nb = std::filesystem::path(cmd.b).filename().string();
+    p.title = "dominant bone: A " + na + " | B " + nb;
+    render_sheet(a, {original_weight_set(a, "A"), original_weight_set(b, "B")}, p, cmd.side_by_side);
+    std::printf("side by side        %s\n", cmd.side_by_side.c_str());
   }
   return 0;
 }

@@ -44,13 +44,24 @@ static VertexWeights select_top(const double* row, int bones, const WeightOption
   return out;
 }
 
-std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
-                                                  const WeightOptions& o) {
+void check_weight_options(const WeightOptions& o, int bones) {
   if (o.max_influences < 1 || o.max_influences > kWeightSlots)
     fail(ErrorKind::Usage, "max influences must be 1..8, not " + std::to_string(o.max_influences));
   if (!(o.alpha >= 0 && o.alpha <= 1)) fail(ErrorKind::Usage, "alpha must be in [0, 1]");
   if (!(o.prune >= 0 && o.prune < 1)) fail(ErrorKind::Usage, "prune must be in [0, 1)");
   if (bones <= 0) fail(ErrorKind::Bind, "no bone can carry weight");
+}
+
+void fail_unreached_vertices(const std::vector<size_t>& unreached) {
+  std::string list;
+  for (size_t i = 0; i < unreached.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(unreached[i]);
+  fail(ErrorKind::Bind, std::to_string(unreached.size()) + " vertices are reached by no bone (first: " + list +
+                            "); they lie in parts of the mesh that no weighted joint's bone touches");
+}
+
+std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
+                                                  const WeightOptions& o) {
+  check_weight_options(o, bones);
   const size_t vertices = distances.size() / size_t(bones);
   std::vector<VertexWeights> out(vertices);
   std::vector<int> order;
@@ -60,12 +71,7 @@ std::vector<VertexWeights> weights_from_distances(const std::vector<double>& dis
     out[v] = select_top(&distances[v * bones], bones, o, order, w);
     if (out[v].count == 0) unreached.push_back(v);
   }
-  if (!unreached.empty()) {
-    std::string list;
-    for (size_t i = 0; i < unreached.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(unreached[i]);
-    fail(ErrorKind::Bind, std::to_string(unreached.size()) + " vertices are reached by no bone (first: " + list +
-                              "); they lie in parts of the mesh that no weighted joint's bone touches");
-  }
+  if (!unreached.empty()) fail_unreached_vertices(unreached);
   return out;
 }
 

@@ -7,6 +7,7 @@
 // `max_influences` largest are kept (ties: lower bone index first) and renormalised to sum 1.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct VertexWeights {
   std::array<uint16_t, kWeightSlots> bone{};  // bone indices, largest weight first
   std::array<float, kWeightSlots> weight{};   // sum exactly 1 in float arithmetic up to 1e-7
 };
+
+// Throws aiw::Error(Usage) for options out of range and Error(Bind) for bones <= 0.
+void check_weight_options(const WeightOptions& options, int bones);
+// Throws aiw::Error(Bind) listing the first of the vertices that no bone reaches.
+[[noreturn]] void fail_unreached_vertices(const std::vector<size_t>& vertices);
 
 // distances: row-major vertices x bones, in voxel widths, +inf where a bone does not reach the vertex.
 // Throws aiw::Error(Bind) listing the first vertices that no bone reaches.

@@ -166,7 +166,7 @@ struct Solver {
     uint32_t parity = 0, stamp = 1, batch = 8;
     uint64_t passes_here = 0;
     const RelaxPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), uint32_t(neighbors),
-                         kLocalIterations};
+                         getenv("AIW_LI") ? uint32_t(atoi(getenv("AIW_LI"))) : kLocalIterations};
     while (current > 0) {
       rec.timestamp();
       for (uint32_t k = 0; k < batch; ++k) {
@@ -198,6 +198,7 @@ struct Solver {
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);
     ++stats.bone_groups;
+    if (getenv("AIW_LI")) fprintf(stderr, "rounds %u visits %lu\n", ctl[14], stats.brick_visits);
   }
 
   // Solves every group in turn and hands each to `done(first, count)` while its fields are in `dist`.

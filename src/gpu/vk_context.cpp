@@ -253,10 +253,20 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     qci.queueFamilyIndex = queue_family_;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
+    // Features the kernels use where the device has them: 64-bit integers (exact lattice arithmetic of
+    // the voxelizer) and 64-bit floats (the weights of Eq. 2, computed exactly as the CPU does).
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_, &supported);
+    VkPhysicalDeviceFeatures enabled{};
+    enabled.shaderInt64 = supported.shaderInt64;
+    enabled.shaderFloat64 = supported.shaderFloat64;
+    info_.shader_int64 = supported.shaderInt64 == VK_TRUE;
+    info_.shader_float64 = supported.shaderFloat64 == VK_TRUE;
     VkDeviceCreateInfo dci{};
     dci.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    dci.pEnabledFeatures = &enabled;
     AIW_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
     VkCommandPoolCreateInfo pci{};

@@ -60,6 +60,8 @@ struct DeviceInfo {
   uint32_t max_push_constants = 0;
   uint32_t subgroup_size = 0;
   double timestamp_period_ns = 0;  // 0: the queue has no timestamps
+  bool shader_int64 = false;    // enabled at device creation when supported
+  bool shader_float64 = false;  // enabled at device creation when supported
   std::vector<MemoryHeapInfo> heaps;
 
   std::string summary() const;  // several lines, for logs and test output

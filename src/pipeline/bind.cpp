@@ -14,6 +14,7 @@
 #include "cpu/anatomic_distance.hpp"
 #include "cpu/voxelize.hpp"
 #include "pipeline/sampling.hpp"
+#include "gpu/gpu_weights.hpp"
 #include "pipeline/solve.hpp"
 #include "pipeline/sources.hpp"
 #include "rig/bind_pose.hpp"
@@ -83,6 +84,20 @@ struct SolveBone {
   int anatomy_index = -1;
   std::vector<uint32_t> sources;
 };
+
+// --verify: the GPU weights must equal the CPU's bit for bit.
+void verify_weights(const std::vector<VertexWeights>& gpu, const std::vector<VertexWeights>& cpu) {
+  for (size_t v = 0; v < cpu.size(); ++v) {
+    bool same = gpu[v].count == cpu[v].count;
+    for (int i = 0; same && i < cpu[v].count; ++i)
+      same = gpu[v].bone[i] == cpu[v].bone[i] && std::memcmp(&gpu[v].weight[i], &cpu[v].weight[i], 4) == 0;
+    if (!same)
+      fail(ErrorKind::Internal, "--verify: the GPU and CPU weights differ at welded vertex " + std::to_string(v) +
+                                    " (GPU " + std::to_string(gpu[v].count) + " influences, first weight " +
+                                    std::to_string(gpu[v].weight[0]) + "; CPU " + std::to_string(cpu[v].count) +
+                                    ", " + std::to_string(cpu[v].weight[0]) + ")");
+  }
+}
 
 nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy* anatomy, const BindOptions& opt,
                          Progress& progress, std::vector<PrimitiveInfluences>& influences,
@@ -267,22 +282,21 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
                              : opt.verify       ? verify_distances(*opt.gpu, solve, bone_names, progress)
                                                 : solve_distances_gpu(*opt.gpu, solve, progress);
   rep["distance"] = solved.stats;
-  std::vector<double> dist(nv * nb, std::numeric_limits<double>::infinity());
-  for (size_t v = 0; v < nv; ++v) {
-    if (sample[v] < 0) continue;
-    const glm::dvec3 centre = grid.center(grid.coord(graph.voxel_of_compact[size_t(sample[v])]));
-    const double offset = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
-    for (size_t b = 0; b < nb; ++b) {
-      const uint32_t d = solved.sampled[v * nb + b];
-      if (d != kUnreached) dist[v * nb + b] = double(d) / kDistanceUnits + offset;
-    }
-  }
   const std::vector<int64_t>& reached = solved.reached;
   progress.end();
 
   // Stage: weights (Eq. 2) and scatter to the primitives.
   progress.stage(skin_label + ": weights");
-  const std::vector<VertexWeights> vw = weights_from_distances(dist, int(nb), opt.weights);
+  std::vector<double> offsets(nv, 0.0);  // vertex to its sample voxel's centre, voxel widths
+  for (size_t v = 0; v < nv; ++v)
+    if (sample[v] >= 0) {
+      const glm::dvec3 centre = grid.center(grid.coord(graph.voxel_of_compact[size_t(sample[v])]));
+      offsets[v] = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
+    }
+  const std::vector<VertexWeights> vw =
+      opt.gpu ? weights_from_distances_gpu(*opt.gpu, solved.sampled, offsets, int(nb), opt.weights)
+              : weights_from_fixed_point(solved.sampled, offsets, int(nb), opt.weights);
+  if (opt.gpu && opt.verify) verify_weights(vw, weights_from_fixed_point(solved.sampled, offsets, int(nb), opt.weights));
   const int k = opt.weights.max_influences > 4 ? 8 : 4;
   std::vector<size_t> per_bone_vertices(nb, 0);
   for (const auto& w : vw)

@@ -1,0 +1,99 @@
+// Stage 1a on the GPU, the twin of mark_boundary (src/cpu/voxelize_boundary.cpp): one invocation per
+// (triangle, column along the dominant axis c of its containing plane). It finds the few voxels of
+// the column whose closed box meets that plane, tests each against the separating axes that the host
+// prepared, and sets the bit of every overlapping voxel (atomicOr, so the order does not matter).
+//
+// Record of a triangle (kBoundaryRecordWords words): int c, axis_count, lo_c, hi_c; then the plane
+// as 5 i64 (m.xyz with m[c] > 0, lo, hi); then axis_count axes of 5 i64 (a.xyz, lo, hi). A voxel idx
+// passes an axis iff lo <= a.idx <= hi (the SAT interval test divided by the voxel width on the
+// host), and meets the plane iff lo <= m.idx <= hi.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+
+#define LOCAL_SIZE 64
+layout(local_size_x = LOCAL_SIZE) in;
+
+layout(std430, binding = 0) readonly buffer Entries { uvec4 entries[]; };
+layout(std430, binding = 1) readonly buffer Records { uint rec[]; };
+layout(std430, binding = 2) buffer Bits { uint bits[]; };
+
+layout(push_constant) uniform Push {
+  uint entry_begin, entry_count, items;
+  int dim_x, dim_y;
+} pc;
+
+#include "dispatch.glsl"
+#include "lattice.glsl"
+
+// Work list (see gpu_voxelize.cpp): entry j of a batch is uvec4(prefix, record, lo_u | lo_w << 16,
+// n_u); its columns are items [prefix, prefix + n_u * n_w) of the batch, column `local` being
+// (lo_u + local % n_u, lo_w + local / n_u). Prefixes are relative to the batch and increasing.
+// The entry holding item `id` of the batch [begin, begin + count): the last one whose prefix <= id
+// (binary search, at most 32 steps).
+uint find_entry(uint begin, uint count, uint id) {
+  uint lo = 0, hi = count - 1;
+  while (lo < hi) {
+    const uint mid = (lo + hi + 1) / 2;
+    if (entries[begin + mid].x <= id) lo = mid; else hi = mid - 1;
+  }
+  return begin + lo;
+}
+
+const uint kRecordWords = 4 + 5 * 2 + 10 * 5 * 2;
+
+i64 word64(uint at) { return uvec2(rec[at], rec[at + 1]); }
+
+i64 dot64(uint at, ivec3 v) {
+  return add64(add64(mul64x32(word64(at), v.x), mul64x32(word64(at + 2), v.y)), mul64x32(word64(at + 4), v.z));
+}
+
+void main() {
+  const uint id = linear_invocation_id(LOCAL_SIZE);
+  if (id >= pc.items) return;
+  const uvec4 e = entries[find_entry(pc.entry_begin, pc.entry_count, id)];
+  const uint local = id - e.x;
+  const int iu = int(e.z & 0xFFFFu) + int(local % e.w);
+  const int iw = int(e.z >> 16) + int(local / e.w);
+  const uint base = e.y * kRecordWords;
+  const int c = int(rec[base]), axis_count = int(rec[base + 1]);
+  const int lo_c = int(rec[base + 2]), hi_c = int(rec[base + 3]);
+  const int u = (c + 1) % 3, w = (c + 2) % 3;
+  const uint plane = base + 4;
+  const i64 mc = word64(plane + 2 * c);
+  const i64 r = add64(mul64x32(word64(plane + 2 * u), iu), mul64x32(word64(plane + 2 * w), iw));
+  const i64 plane_lo = word64(plane + 6), plane_hi = word64(plane + 8);
+  // first voxel of the column whose box is not below the plane: m.idx = mc*ic + r increases with ic
+  int a = lo_c, b = hi_c + 1;
+  while (a < b) {
+    const int mid = (a + b) / 2;
+    if (lt64(add64(mul64x32(mc, mid), r), plane_lo)) a = mid + 1; else b = mid;
+  }
+  // at most 4 voxels of a column meet the plane (|m_u|, |m_w| <= m_c); 8 bounds the loop regardless.
+  // Every a.idx is computed once, at ic = a, and then stepped by a_c.
+  ivec3 idx;
+  idx[c] = a;
+  idx[u] = iu;
+  idx[w] = iw;
+  i64 s[10], step[10];
+  for (int k = 0; k < axis_count; ++k) {
+    const uint at = base + 14 + 10 * uint(k);
+    s[k] = dot64(at, idx);
+    step[k] = word64(at + 2 * uint(c));
+  }
+  i64 sp = add64(mul64x32(mc, a), r);
+  for (int ic = a, n = 0; ic <= hi_c && n < 8; ++ic, ++n) {
+    if (lt64(plane_hi, sp)) break;
+    bool overlap = true;
+    for (int k = 0; k < axis_count; ++k) {
+      const uint at = base + 14 + 10 * uint(k);
+      overlap = overlap && le64(word64(at + 6), s[k]) && le64(s[k], word64(at + 8));
+      s[k] = add64(s[k], step[k]);
+    }
+    if (overlap) {
+      idx[c] = ic;
+      const uint g = uint(idx.x) + uint(pc.dim_x) * (uint(idx.y) + uint(pc.dim_y) * uint(idx.z));
+      atomicOr(bits[g >> 5], 1u << (g & 31u));
+    }
+    sp = add64(sp, mc);
+  }
+}

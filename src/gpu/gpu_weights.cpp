@@ -1,0 +1,74 @@
+#include "gpu/gpu_weights.hpp"
+
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "cpu/anatomic_distance.hpp"
+#include "gpu/vk_buffer.hpp"
+#include "gpu/vk_pipeline.hpp"
+#include "shaders/weights_topk.h"
+
+namespace aiw {
+namespace {
+
+ShaderCode weights_topk_shader() { return {"weights_topk", weights_topk_spv, sizeof(weights_topk_spv)}; }
+
+struct Push {
+  double alpha, prune, min_distance, units;
+  uint32_t vertices, bones, k, pad;
+};
+static_assert(sizeof(Push) == 48, "push constants must match shaders/weights_topk.comp");
+
+constexpr uint32_t kWordsPerVertex = 17;
+
+}  // namespace
+
+std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
+                                                    const std::vector<double>& offsets, int bones,
+                                                    const WeightOptions& options) {
+  std::vector<double> d(distances.size(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < distances.size(); ++i)
+    if (distances[i] != kUnreached) d[i] = double(distances[i]) / kDistanceUnits + offsets[i / size_t(bones)];
+  return weights_from_distances(d, bones, options);
+}
+
+std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
+                                                      const std::vector<double>& offsets, int bones,
+                                                      const WeightOptions& o) {
+  check_weight_options(o, bones);
+  if (!ctx.info().shader_float64)
+    fail(ErrorKind::Device, ctx.info().name + " has no 64-bit floats (shaderFloat64), which the GPU weights need");
+  const size_t nv = offsets.size();
+  if (distances.size() != nv * size_t(bones)) fail(ErrorKind::Internal, "distance table has the wrong size");
+  std::vector<VertexWeights> out(nv);
+  if (nv == 0) return out;
+  Buffer dist(ctx, distances.size() * 4, MemoryUse::DeviceLocal, "distances at the vertices");
+  Buffer offs(ctx, nv * 8, MemoryUse::DeviceLocal, "vertex offsets");
+  Buffer result(ctx, nv * kWordsPerVertex * 4, MemoryUse::DeviceLocal, "weights");
+  dist.upload(distances);
+  offs.upload(offsets);
+  const ComputePipeline& pipe = ctx.pipeline(weights_topk_shader(), 3, sizeof(Push));
+  Push push{o.alpha, o.prune, kMinWeightDistance, double(kDistanceUnits), uint32_t(nv), uint32_t(bones),
+            uint32_t(o.max_influences), 0};
+  CommandRecorder rec(ctx);
+  rec.dispatch(pipe, {dist, offs, result}, push, nv);
+  rec.submit_and_wait();
+  const std::vector<uint32_t> words = result.download_vector<uint32_t>(nv * kWordsPerVertex);
+  std::vector<size_t> unreached;
+  for (size_t v = 0; v < nv; ++v) {
+    const uint32_t* w = &words[v * kWordsPerVertex];
+    VertexWeights& vw = out[v];
+    vw.count = int(w[0]);
+    for (int i = 0; i < kWeightSlots; ++i) {
+      vw.bone[i] = uint16_t(w[1 + i]);
+      std::memcpy(&vw.weight[i], &w[9 + i], 4);
+    }
+    if (vw.count == 0) unreached.push_back(v);
+  }
+  if (!unreached.empty()) fail_unreached_vertices(unreached);
+  return out;
+}
+
+}  // namespace aiw

@@ -1,0 +1,113 @@
+// A hidden timing ([.bench]): the anatomic distance of every bone of CesiumMan, voxelized at 256
+// (AIW_BENCH_RESOLUTION to change), by CPU Dijkstra (one thread per core, as pipeline/bind.cpp
+// runs it) and by the GPU relaxation (no validation layer; the first GPU run includes the pipeline
+// JIT and is reported apart). Requires equal fields. Run: aiw_tests "[.bench]" -s
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "core/grid.hpp"
+#include "cpu/anatomic_distance.hpp"
+#include "cpu/voxelize.hpp"
+#include "gpu/gpu_distance.hpp"
+#include "io/gltf_io.hpp"
+#include "pipeline/sources.hpp"
+#include "rig/bind_pose.hpp"
+#include "rig/bones.hpp"
+#include "test_util.hpp"
+
+using namespace aiw;
+
+namespace {
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dijkstra", "[.bench]") {
+  const char* lvp = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
+  if (!std::getenv("VK_DRIVER_FILES") && !std::getenv("VK_ICD_FILENAMES") && std::filesystem::exists(lvp)) {
+    ::setenv("VK_DRIVER_FILES", lvp, 1);
+    ::setenv("VK_ICD_FILENAMES", lvp, 1);
+  }
+  const int resolution = std::getenv("AIW_BENCH_RESOLUTION") ? std::atoi(std::getenv("AIW_BENCH_RESOLUTION")) : 256;
+  const GltfDocument doc = load_gltf(test::data_path("rigged/khronos-CesiumMan/CesiumMan.glb").string());
+  TriMesh mesh;
+  for (const auto& p : doc.primitives)
+    if (p.skin == 0) mesh.append(TriMesh{p.positions, p.triangles});
+  const GridSpec grid = make_grid(mesh.bbox_min(), mesh.bbox_max(), resolution);
+  const auto cls = voxelize_skin(grid, mesh);
+  MuscleClasses classes;
+  const TraversalGraph graph = build_traversal_graph(grid, cls, {}, classes);
+
+  const Skin& skin = doc.skins[0];
+  std::vector<std::string> warnings;
+  const BindPose pose = joint_bind_positions(skin, glm::length(mesh.bbox_max() - mesh.bbox_min()), warnings);
+  auto inside = [&](const glm::dvec3& p) {
+    const glm::ivec3 c = grid.voxel_of(p);
+    return grid.contains(c) && graph.compact_of_voxel[grid.index(c.x, c.y, c.z)] >= 0;
+  };
+  const SkeletonBones sk = build_bones(skin, pose.position, {}, inside, grid.width / 4,
+                                       glm::length(glm::dvec3(grid.dims)) * grid.width);
+  std::vector<std::vector<uint32_t>> sources;
+  for (size_t j = 0; j < skin.joints.size(); ++j)
+    if (sk.role[j] == JointRole::Bone) {
+      auto s = segment_sources(graph, sk.segments[j]);
+      if (!s.empty()) sources.push_back(std::move(s));
+    }
+  const std::vector<std::vector<std::array<uint32_t, 3>>> costs(sources.size(), class_step_costs(classes, {}));
+  const int neighbors = 26;
+
+  // CPU: one Dijkstra per bone, bones spread over the cores.
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::vector<uint32_t>> cpu(sources.size());
+  auto t0 = std::chrono::steady_clock::now();
+  {
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (size_t b; (b = next++) < sources.size();) {
+          DistanceProblem p;
+          p.graph = &graph;
+          p.neighbors = neighbors;
+          p.class_costs = costs[b];
+          p.sources = sources[b];
+          cpu[b] = anatomic_distance_dijkstra(p);
+        }
+      });
+    for (auto& th : pool) th.join();
+  }
+  const double cpu_ms = ms_since(t0);
+
+  VulkanContext ctx;
+  GpuDistanceStats first, stats;
+  anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &first);
+  t0 = std::chrono::steady_clock::now();
+  const auto gpu = anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &stats);
+  const double gpu_ms = ms_since(t0);
+  GpuDistanceStats sampled_stats;
+  std::vector<int32_t> samples;
+  for (size_t i = 0; i < graph.size(); i += 10) samples.push_back(int32_t(i));
+  anatomic_distance_gpu_sampled(ctx, graph, neighbors, costs, sources, samples, &sampled_stats);
+
+  double mean_active = 0;
+  for (uint32_t a : stats.active_per_pass) mean_active += a;
+  mean_active /= std::max<size_t>(1, stats.active_per_pass.size());
+  std::cout << "device: " << ctx.info().summary() << "grid " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z
+            << " (resolution " << resolution << "), " << graph.size() << " traversable voxels, " << sources.size()
+            << " bones, " << neighbors << " neighbours\n"
+            << "CPU Dijkstra, " << threads << " threads: " << cpu_ms << " ms\n"
+            << "GPU first call (with pipeline JIT): " << first.wall_ms << " ms\n"
+            << "GPU: " << gpu_ms << " ms wall, " << stats.summary() << "\n"
+            << "GPU: mean active (brick, bone) entries per pass " << mean_active << ", voxel updates/s "
+            << double(stats.voxel_updates) / (stats.device_ms * 1e-3) << ", brick visits per brick per bone "
+            << double(stats.brick_visits) / (double(stats.bricks) * double(sources.size())) << "\n"
+            << "GPU sampled (" << samples.size() << " samples): " << sampled_stats.wall_ms << " ms wall\n";
+  REQUIRE(gpu == cpu);
+}
