@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/gltf_io.hpp"
+#include "test_gpu_context.hpp"
 
 namespace fs = std::filesystem;
 using namespace aiw;
@@ -177,4 +178,34 @@ TEST_CASE("cli: bad input exits non-zero with a clear message and writes nothing
   std::string content((std::istreambuf_iterator<char>(kept)), {});
   CHECK(content == "keep me");
   for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("cli: --verify proves the Vulkan path equal to the CPU reference on every bundled model", "[cli][gpu]") {
+  if (!aiw::test::gpu_test_context()) return;  // no Vulkan device and AIW_ALLOW_NO_VULKAN=1
+  const fs::path dir = scratch("verify");
+  for (const auto& m : kModels) {
+    const std::string stem = fs::path(m).stem().string();
+    const std::string gpu = (dir / (stem + ".gpu.glb")).string(), cpu = (dir / (stem + ".cpu.glb")).string();
+    const std::string report = (dir / (stem + ".json")).string();
+    Run r = run("bind " + model(m) + " -o " + gpu + " --resolution 96 --device gpu --verify -q --report " + report);
+    INFO(m << "\n" << r.output);
+    REQUIRE(r.code == 0);
+    std::ifstream rf(report);
+    const nlohmann::json rep = nlohmann::json::parse(rf);
+    CHECK(rep["device"]["path"] == "gpu");
+    CHECK(rep["skins"][0]["distance"]["verified"].is_string());
+    r = run("bind " + model(m) + " -o " + cpu + " --resolution 96 --device cpu -q");
+    REQUIRE(r.code == 0);
+    // the same weights, bit for bit: the two files are identical
+    std::ifstream a(gpu, std::ios::binary), b(cpu, std::ios::binary);
+    const std::string ga((std::istreambuf_iterator<char>(a)), {}), cb((std::istreambuf_iterator<char>(b)), {});
+    CHECK(ga == cb);
+  }
+}
+
+TEST_CASE("cli: --verify needs the Vulkan path", "[cli]") {
+  const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " +
+                    (scratch("verify-cpu") / "x.glb").string() + " --device cpu --verify");
+  CHECK(r.code == 2);
+  CHECK(r.output.find("--verify") != std::string::npos);
 }
