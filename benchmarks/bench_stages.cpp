@@ -1,7 +1,10 @@
-// aiw_bench: times every stage of a bind on the CPU reference path (median of several runs) for a set of
-// models and resolutions, and prints a markdown table (and JSON with --json FILE).
+// aiw_bench: times every stage of a bind (median of several runs, after one warm-up run) for a set of
+// models and resolutions, on the CPU reference path and/or the Vulkan device, and prints a markdown
+// table (and JSON with --json FILE). With both paths it adds the GPU/CPU ratio of the distance stage
+// and of the whole bind.
 //
-// usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--threads T] [--json FILE] MODEL.glb...
+// usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--device cpu|gpu|both] [--threads T]
+//                  [--json FILE] MODEL.glb...
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -9,12 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "gpu/vk_context.hpp"
 #include "io/gltf_io.hpp"
 #include "pipeline/bind.hpp"
 
@@ -52,7 +57,7 @@ std::vector<int> parse_list(const std::string& s) {
 int main(int argc, char** argv) {
   int runs = 3, threads = 0;
   std::vector<int> resolutions = {128, 256, 384};
-  std::string json_path;
+  std::string json_path, device = "cpu";
   std::vector<std::string> models;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -60,8 +65,10 @@ int main(int argc, char** argv) {
     else if (a == "--resolutions" && i + 1 < argc) resolutions = parse_list(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--device" && i + 1 < argc) device = argv[++i];
     else if (a == "-h" || a == "--help") {
-      std::puts("usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--threads T] [--json FILE] MODEL...");
+      std::puts("usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--device cpu|gpu|both] [--threads T] "
+                "[--json FILE] MODEL...");
       return 0;
     } else models.push_back(a);
   }
@@ -73,26 +80,49 @@ int main(int argc, char** argv) {
                                           "bones from the skeleton", "sample voxels of the vertices",
                                           "anatomic distance", "weights"};
   nlohmann::json all = nlohmann::json::array();
-  std::printf("| model | res | grid | traversable | bones |");
+  if (device != "cpu" && device != "gpu" && device != "both") {
+    std::fprintf(stderr, "aiw_bench: --device is cpu, gpu or both\n");
+    return 2;
+  }
+  std::unique_ptr<VulkanContext> ctx;
+  if (device != "cpu") {
+    try {
+      ctx = std::make_unique<VulkanContext>();
+    } catch (const Error& e) {
+      std::fprintf(stderr, "aiw_bench: %s\n", e.what());
+      return e.exit_code();
+    }
+    std::printf("Vulkan device: %s (%s), %s\n\n", ctx->info().name.c_str(), ctx->info().type.c_str(),
+                ctx->info().driver.c_str());
+  }
+  std::vector<std::string> paths;
+  if (device != "gpu") paths.push_back("cpu");
+  if (device != "cpu") paths.push_back("gpu");
+  std::printf("| model | res | path | grid | traversable | bones |");
   for (const auto& k : order) std::printf(" %s (s) |", k.c_str());
-  std::printf(" bind total (s) |\n|---|---|---|---|---|");
+  std::printf(" bind total (s) |\n|---|---|---|---|---|---|");
   for (size_t i = 0; i < order.size(); ++i) std::printf("---|");
   std::printf("---|\n");
   try {
     for (const auto& path : models) {
       const GltfDocument doc = load_gltf(path);
       for (int res : resolutions) {
+       std::map<std::string, double> cpu_ref;  // stage -> median on the CPU, for ratios
+       for (const std::string& path_kind : paths) {
         BindOptions opt;
         opt.resolution = res;
         opt.threads = threads;
+        opt.gpu = path_kind == "gpu" ? ctx.get() : nullptr;
         std::map<std::string, std::vector<double>> times;
         std::vector<double> totals;
         nlohmann::json report;
-        for (int r = 0; r < runs; ++r) {
+        for (int r = -1; r < runs; ++r) {  // run -1 is the warm-up (pipeline JIT, caches)
           Progress progress(false);
           const auto t0 = std::chrono::steady_clock::now();
           BindResult result = bind(doc, nullptr, opt, progress);
-          totals.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (r < 0) continue;
+          totals.push_back(total);
           std::map<std::string, double> sum;
           for (const auto& [name, s] : progress.timings()) sum[stage_key(name)] += s;
           for (const auto& [k, s] : sum) times[k].push_back(s);
@@ -106,10 +136,11 @@ int main(int argc, char** argv) {
           bones += long(s["bones"].size());
         }
         const std::string name = std::filesystem::path(path).stem().string();
-        std::printf("| %s | %d | %dx%dx%d | %ld | %ld |", name.c_str(), res, dims[0].get<int>(), dims[1].get<int>(),
-                    dims[2].get<int>(), traversable, bones);
-        nlohmann::json row = {{"model", name}, {"resolution", res}, {"runs", runs}, {"traversable_voxels", traversable},
-                              {"bones", bones}, {"grid", dims}};
+        std::printf("| %s | %d | %s | %dx%dx%d | %ld | %ld |", name.c_str(), res, path_kind.c_str(), dims[0].get<int>(),
+                    dims[1].get<int>(), dims[2].get<int>(), traversable, bones);
+        nlohmann::json row = {{"model", name}, {"resolution", res}, {"path", path_kind}, {"runs", runs},
+                              {"traversable_voxels", traversable}, {"bones", bones}, {"grid", dims}};
+        if (path_kind == "gpu") row["distance_stats"] = report["skins"][0]["distance"];
         for (const auto& k : order) {
           const double m = times.count(k) ? median(times[k]) : 0.0;
           std::printf(" %.3f |", m);
@@ -120,7 +151,16 @@ int main(int argc, char** argv) {
         std::printf(" %.3f |\n", median(totals));
         std::fflush(stdout);
         row["bind_total_median_s"] = median(totals);
+        if (path_kind == "cpu") {
+          cpu_ref["anatomic distance"] = times.count("anatomic distance") ? median(times["anatomic distance"]) : 0.0;
+          cpu_ref["total"] = median(totals);
+        } else if (cpu_ref.count("total")) {
+          row["gpu_over_cpu_speedup"] = {
+              {"anatomic_distance", cpu_ref["anatomic distance"] / std::max(1e-9, median(times["anatomic distance"]))},
+              {"bind_total", cpu_ref["total"] / std::max(1e-9, median(totals))}};
+        }
         all.push_back(row);
+       }
       }
     }
   } catch (const Error& e) {

@@ -1,5 +1,6 @@
 // After each relaxation pass (distance_relax.comp): turns the length of the next active list into
-// the indirect dispatch arguments of the next pass (2D when longer than max_groups_x), empties the
+// the indirect dispatch arguments of the next pass (entries_per_group entries per workgroup, 2D
+// when there are more than max_groups_x groups), empties the
 // list just processed, records the length in the batch history and adds the pass's counts to the
 // 64-bit totals. One invocation.
 #version 450
@@ -14,6 +15,7 @@ layout(push_constant) uniform Push {
   uint parity;        // half just processed; the next list is half 1 - parity
   uint max_groups_x;  // maxComputeWorkGroupCount[0]
   uint history_index; // where this pass's next-list length goes in the history
+  uint entries_per_group;
 } pc;
 
 void add64(uint at, uint value) {
@@ -25,9 +27,10 @@ void add64(uint at, uint value) {
 void main() {
   const uint next = 1 - pc.parity;
   const uint n = control[CTRL_COUNT + next];
-  const uint x = min(n, pc.max_groups_x);
+  const uint groups = (n + pc.entries_per_group - 1) / pc.entries_per_group;
+  const uint x = min(groups, pc.max_groups_x);
   control[CTRL_ARGS + 3 * next + 0] = x;
-  control[CTRL_ARGS + 3 * next + 1] = x == 0 ? 1 : (n + x - 1) / x;
+  control[CTRL_ARGS + 3 * next + 1] = x == 0 ? 1 : (groups + x - 1) / x;
   control[CTRL_ARGS + 3 * next + 2] = 1;
   control[CTRL_COUNT + pc.parity] = 0;
   control[CTRL_HISTORY + pc.history_index] = n;

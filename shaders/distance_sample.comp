@@ -1,5 +1,6 @@
 // Reads the distances of a group of bones at one voxel per skin vertex:
-// out[v * bones + b] = dist[b * stride + slot[v]], or UNREACHED where slot[v] is NOT_TRAVERSABLE.
+// out[v * bones + b] = dist[b * stride + slot[v]], or UNREACHED where slot[v] is NOT_TRAVERSABLE or
+// the voxel was not reached (FAR).
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
@@ -23,5 +24,6 @@ void main() {
   if (i >= pc.count) return;
   const uint v = i / pc.bones, b = i - v * pc.bones;
   const uint s = slot[v];
-  result[i] = s == NOT_TRAVERSABLE ? UNREACHED : dist[b * pc.stride + s];
+  const uint d = s == NOT_TRAVERSABLE ? UNREACHED : dist[b * pc.stride + s];
+  result[i] = d >= FAR ? UNREACHED : d;
 }

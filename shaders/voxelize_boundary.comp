@@ -68,32 +68,22 @@ void main() {
     const int mid = (a + b) / 2;
     if (lt64(add64(mul64x32(mc, mid), r), plane_lo)) a = mid + 1; else b = mid;
   }
-  // at most 4 voxels of a column meet the plane (|m_u|, |m_w| <= m_c); 8 bounds the loop regardless.
-  // Every a.idx is computed once, at ic = a, and then stepped by a_c.
-  ivec3 idx;
-  idx[c] = a;
-  idx[u] = iu;
-  idx[w] = iw;
-  i64 s[10], step[10];
-  for (int k = 0; k < axis_count; ++k) {
-    const uint at = base + 14 + 10 * uint(k);
-    s[k] = dot64(at, idx);
-    step[k] = word64(at + 2 * uint(c));
-  }
-  i64 sp = add64(mul64x32(mc, a), r);
+  // at most 4 voxels of a column meet the plane (|m_u|, |m_w| <= m_c); 8 bounds the loop regardless
   for (int ic = a, n = 0; ic <= hi_c && n < 8; ++ic, ++n) {
-    if (lt64(plane_hi, sp)) break;
+    if (lt64(plane_hi, add64(mul64x32(mc, ic), r))) break;
+    ivec3 idx;
+    idx[c] = ic;
+    idx[u] = iu;
+    idx[w] = iw;
     bool overlap = true;
-    for (int k = 0; k < axis_count; ++k) {
+    for (int k = 0; k < axis_count && overlap; ++k) {
       const uint at = base + 14 + 10 * uint(k);
-      overlap = overlap && le64(word64(at + 6), s[k]) && le64(s[k], word64(at + 8));
-      s[k] = add64(s[k], step[k]);
+      const i64 s = dot64(at, idx);
+      overlap = le64(word64(at + 6), s) && le64(s, word64(at + 8));
     }
     if (overlap) {
-      idx[c] = ic;
       const uint g = uint(idx.x) + uint(pc.dim_x) * (uint(idx.y) + uint(pc.dim_y) * uint(idx.z));
       atomicOr(bits[g >> 5], 1u << (g & 31u));
     }
-    sp = add64(sp, mc);
   }
 }

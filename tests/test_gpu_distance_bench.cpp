@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sys/resource.h>
 #include <thread>
 
 #include "core/grid.hpp"
@@ -26,6 +27,13 @@ using namespace aiw;
 namespace {
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+// CPU time of the whole process (all threads, lavapipe's included), in ms: less sensitive than wall
+// time to other processes sharing the cores.
+double cpu_ms() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
 }
 }  // namespace
 
@@ -67,6 +75,7 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::vector<uint32_t>> cpu(sources.size());
   auto t0 = std::chrono::steady_clock::now();
+  double c0 = cpu_ms();
   {
     std::atomic<size_t> next{0};
     std::vector<std::thread> pool;
@@ -83,14 +92,15 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
       });
     for (auto& th : pool) th.join();
   }
-  const double cpu_ms = ms_since(t0);
+  const double cpu_wall_ms = ms_since(t0), cpu_cpu_ms = cpu_ms() - c0;
 
   VulkanContext ctx;
   GpuDistanceStats first, stats;
   anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &first);
   t0 = std::chrono::steady_clock::now();
+  c0 = cpu_ms();
   const auto gpu = anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &stats);
-  const double gpu_ms = ms_since(t0);
+  const double gpu_ms = ms_since(t0), gpu_cpu_ms = cpu_ms() - c0;
   GpuDistanceStats sampled_stats;
   std::vector<int32_t> samples;
   for (size_t i = 0; i < graph.size(); i += 10) samples.push_back(int32_t(i));
@@ -102,9 +112,9 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
   std::cout << "device: " << ctx.info().summary() << "grid " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z
             << " (resolution " << resolution << "), " << graph.size() << " traversable voxels, " << sources.size()
             << " bones, " << neighbors << " neighbours\n"
-            << "CPU Dijkstra, " << threads << " threads: " << cpu_ms << " ms\n"
+            << "CPU Dijkstra, " << threads << " threads: " << cpu_wall_ms << " ms wall, " << cpu_cpu_ms << " ms CPU time\n"
             << "GPU first call (with pipeline JIT): " << first.wall_ms << " ms\n"
-            << "GPU: " << gpu_ms << " ms wall, " << stats.summary() << "\n"
+            << "GPU: " << gpu_ms << " ms wall, " << gpu_cpu_ms << " ms CPU time; " << stats.summary() << "\n"
             << "GPU: mean active (brick, bone) entries per pass " << mean_active << ", voxel updates/s "
             << double(stats.voxel_updates) / (stats.device_ms * 1e-3) << ", brick visits per brick per bone "
             << double(stats.brick_visits) / (double(stats.bricks) * double(sources.size())) << "\n"

@@ -120,7 +120,7 @@ TEST_CASE("lbs: GPU skinning matches the CPU twin on the bundled models in an an
     const GltfDocument doc = load_gltf(path.string());
     auto pose = rest_pose(doc);
     if (!doc.model.animations.empty()) {
-      const auto [t0, t1] = pose_time_range(doc, 0);
+      const auto [t0, t1] = animation_range(doc, 0);
       apply_animation(doc, 0, 0.37 * t0 + 0.63 * t1, pose);
     }
     const auto world = pose_world_matrices(doc, pose);

@@ -268,7 +268,9 @@ int run_prepare(const std::string& data, const std::string& out) {
 
 void print_table(const std::vector<std::string>& labels, const std::vector<shoulder::BindMeasures>& m,
                  const shoulder::MeasureOptions& opt) {
-  std::printf("\n%-58s", "measure (raise_arm end pose vs rest)");
+  char title[96];
+  std::snprintf(title, sizeof title, "measure (raise_arm at t = %.2f s vs rest)", m.empty() ? 0.0 : m[0].time);
+  std::printf("\n%-58s", title);
   for (const auto& l : labels) std::printf(" %12s", l.c_str());
   std::printf("\n");
   auto row = [&](const char* name, auto get, const char* fmt) {

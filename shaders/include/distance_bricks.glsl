@@ -1,5 +1,5 @@
-// Shared constants of the brick relaxation of Eq. 1 (src/gpu/gpu_distance.cpp mirrors them in
-// src/gpu/brick_layout.hpp and gpu_distance.cpp; the host checks the relax kernel's workgroup size).
+// Shared constants of the brick relaxation of Eq. 1 (mirrored in src/gpu/brick_layout.hpp and
+// src/gpu/gpu_distance.cpp).
 //
 // Bricks are BRICK^3 voxels; a voxel's slot is brick * BRICK_VOXELS + x + BRICK * (y + BRICK * z).
 // The neighbour table gives, per brick, the 27 bricks at offsets (dx,dy,dz) in {-1,0,1}^3, index
@@ -12,8 +12,11 @@
 #define HALO (BRICK + 2)
 #define HALO_VOXELS (HALO * HALO * HALO)
 
-#define UNREACHED 0xFFFFFFFFu
+#define UNREACHED 0xFFFFFFFFu       // kUnreached, in results
 #define NOT_TRAVERSABLE 0xFFFFFFFFu  // slot class of a voxel that is no part of the graph
+#define MIXED 0xFFFFFFFFu            // brick class of a brick whose voxels differ in class
+#define NOWHERE 0xFFFFFFFFu          // distance slot of a voxel that is not traversable
+#define FAR 0xFFFFFFFEu              // distance of a traversable voxel not reached (yet)
 
 // Words of the control buffer.
 #define CTRL_COUNT 0          // [2]: entries in list half 0 / 1

@@ -1,6 +1,6 @@
 // Exact 64-bit signed integers for the voxelizer's lattice arithmetic (src/cpu/voxelize.hpp), emulated
-// with pairs of 32-bit words: the context does not enable shaderInt64, so no Int64 capability may
-// appear in the SPIR-V. An i64 is a uvec2 (x = low word, y = high word) in two's complement, the
+// with pairs of 32-bit words, so the kernels need no shaderInt64 (no Int64 capability in the SPIR-V)
+// and run on every Vulkan 1.2 device. An i64 is a uvec2 (x = low word, y = high word) in two's complement, the
 // memory layout of a host int64_t, so int64 values uploaded by the host are read as uvec2 directly.
 // Sums and products wrap modulo 2^64 like the host's; the voxelizer's bounds (voxelize.hpp) keep
 // every value it computes inside int64, so they are exact. Only the operations the voxelizer needs.

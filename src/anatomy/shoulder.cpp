@@ -454,6 +454,7 @@ double scapula_weight_over_scapula(const std::string& glb, const std::string& ma
 
 nlohmann::json BindMeasures::to_json() const {
   return {{"file", file},
+          {"time_s", time},
           {"vertices_over_scapula", vertices_over_scapula},
           {"scapula_weight_sum", scapula_weight_sum},
           {"scapula_weight_mean", scapula_weight_mean},
@@ -476,6 +477,7 @@ BindMeasures measure_bind(const std::string& glb, const MeasureOptions& opt) {
   r.file = glb;
   const int anim = find_animation(L.doc, "raise_arm");
   const double t = opt.time >= 0 ? opt.time : animation_range(L.doc, anim).second;
+  r.time = t;
   const std::vector<NodePose> rest_nodes = rest_pose(L.doc);
   std::vector<NodePose> raised_nodes = rest_nodes;
   apply_animation(L.doc, anim, t, raised_nodes);

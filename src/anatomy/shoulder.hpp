@@ -105,6 +105,7 @@ std::vector<uint32_t> skin_over_scapula(const TriMesh& skin, const TriMesh& scap
 
 struct BindMeasures {
   std::string file;
+  double time = 0;                   // the raise_arm time measured (s)
   size_t vertices_over_scapula = 0;
   double scapula_weight_sum = 0;     // sum of the scapula joint's weight over those vertices
   double scapula_weight_mean = 0;

@@ -5,6 +5,7 @@
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "pipeline/compare.hpp"
+#include "pipeline/posing.hpp"
 #include "render/preview.hpp"
 
 namespace aiw {
@@ -53,7 +54,7 @@ int run_compare(const CompareCommand& cmd) {
     p.views = {View::Front, View::Side};
     p.color = PreviewColor::Dominant;
     if (!a.model.animations.empty()) {
-      const auto [t0, t1] = pose_time_range(a, 0);
+      const auto [t0, t1] = animation_range(a, 0);
       p.animation = "0";
       p.time = 0.5 * (t0 + t1);
     }

@@ -78,7 +78,7 @@ int run_preview(const PreviewCommand& cmd) {
   o.pose_file = cmd.pose;
   std::string why;
   if (!vulkan_available(&why))
-    fail(ErrorKind::Device, "aiw preview draws with Vulkan and found no device: " + why + "\n" + vulkan_install_hint());
+    fail(ErrorKind::Device, "aiw preview draws with Vulkan and found no device: " + why);
   const GltfDocument doc = load_gltf(cmd.input);
   render_sheet(doc, o, cmd.output);
   std::printf("wrote %s\n", cmd.output.c_str());

@@ -1,6 +1,8 @@
 // `aiw wrap`: a skin for anatomy that has none: the offset surface around the union of bone and muscle
 // meshes (from an anatomy manifest and/or OBJ files), written as an OBJ. See src/anatomy/wrap.hpp.
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -35,7 +37,7 @@ void add_wrap_command(CLI::App& app, WrapCommand& cmd) {
   w->add_option("--resolution", cmd.resolution, "voxels along the longest axis of the meshes' bounding box")
       ->default_val(384)
       ->check(CLI::Range(16, 2048));
-  w->add_option("--triangles", cmd.triangles, "about this many triangles in the skin (0: one sample per voxel)")
+  w->add_option("--triangles", cmd.triangles, "decimate the skin to about this many triangles (0: keep the dense surface)")
       ->default_val(20000)
       ->check(CLI::Range(0, 10000000));
   w->add_option("--taubin", cmd.taubin, "Taubin smoothing iterations after extraction")->default_val(10)->check(

@@ -34,6 +34,17 @@ BrickLayout make_brick_layout(const TraversalGraph& g) {
     L.classes = std::max(L.classes, uint32_t(g.muscle_class[i]) + 1);
   }
 
+  L.brick_class.assign(L.bricks, 0);
+  for (uint32_t b = 0; b < L.bricks; ++b) {
+    bool first = true;
+    for (uint32_t v = 0; v < kBrickVoxels; ++v) {
+      const uint32_t c = L.slot_class[size_t(b) * kBrickVoxels + v];
+      if (c == kNotTraversable) continue;
+      if (first) L.brick_class[b] = c, first = false;
+      else if (L.brick_class[b] != c) L.brick_class[b] = kMixedClasses;
+    }
+  }
+
   L.neighbor.assign(size_t(L.bricks) * 27, -1);
   for (int z = 0; z < L.coarse_dims.z; ++z)
     for (int y = 0; y < L.coarse_dims.y; ++y)

@@ -15,13 +15,15 @@ namespace aiw {
 
 constexpr int kBrick = 4;
 constexpr uint32_t kBrickVoxels = kBrick * kBrick * kBrick;
-constexpr uint32_t kNotTraversable = 0xFFFFFFFFu;
+constexpr uint32_t kNotTraversable = 0xFFFFFFFFu;  // slot class of a slot that is no part of the graph
+constexpr uint32_t kMixedClasses = 0xFFFFFFFFu;    // brick class of a brick whose voxels differ in class
 
 struct BrickLayout {
   glm::ivec3 coarse_dims{0};               // bricks per axis: ceil(grid dims / kBrick)
   uint32_t bricks = 0;                     // bricks holding a traversable voxel
   std::vector<int32_t> neighbor;           // [brick * 27 + dir]: brick at offset dir, or -1 (see the .glsl)
   std::vector<uint32_t> slot_class;        // [slot]: muscle class, or kNotTraversable
+  std::vector<uint32_t> brick_class;       // [brick]: the class of all its traversable voxels, or kMixedClasses
   std::vector<uint32_t> slot_of_compact;   // [compact voxel]: its slot
   uint32_t classes = 0;                    // 1 + the largest muscle class used
 };

@@ -21,15 +21,20 @@ constexpr uint32_t kCtrlCount = 0, kCtrlArgs = 2, kCtrlOverflow = 8, kCtrlUpdate
                    kCtrlHistory = 16;
 constexpr uint32_t kHistory = 64;                 // most passes per batch (one history word each)
 constexpr uint32_t kControlWords = kCtrlHistory + kHistory;
-constexpr uint32_t kLocalIterations = 8;          // update rounds per brick visit (<= 64, see the shader)
+constexpr uint32_t kLocalIterations = 8;          // sweep rounds per brick visit (<= 16, see the shader)
+constexpr uint32_t kEntriesPerGroup = 64;         // distance_relax.comp's workgroup size
+constexpr uint32_t kFar = 0xFFFFFFFEu;            // a traversable voxel not reached (distance_bricks.glsl)
 constexpr uint32_t kMaxBonesPerGroup = 64;
 constexpr uint64_t kMaxPasses = 10'000'000;       // a guard only: the passes stop when nothing changes
 
 struct RelaxPush {
-  uint32_t parity, stamp, nbricks, nclasses, list_capacity, neighbors, local_iterations;
+  uint32_t parity, stamp, nbricks, nclasses, list_capacity, neighbors, local_iterations, lower_bounds;
 };
 struct FinalizePush {
-  uint32_t parity, max_groups_x, history_index;
+  uint32_t parity, max_groups_x, history_index, entries_per_group;
+};
+struct InitPush {
+  uint32_t count, stride;
 };
 struct SeedPush {
   uint32_t count;
@@ -69,18 +74,19 @@ struct Solver {
   BrickLayout layout;
   uint64_t stride = 0;  // slots per bone
   uint32_t group_size = 0;
-  const ComputePipeline *relax = nullptr, *finalize = nullptr, *seed = nullptr;
-  Buffer slot_class, neighbor, control, costs_buf, lists, stamps, dist, seeds;
+  const ComputePipeline *relax = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
+  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, dist, seeds;
 
   Solver(VulkanContext& c, const TraversalGraph& g, int n, const std::vector<std::vector<std::array<uint32_t, 3>>>& co,
          const std::vector<std::vector<uint32_t>>& so, GpuDistanceStats& st)
       : ctx(c), graph(g), neighbors(n), costs(co), sources(so), stats(st), layout(make_brick_layout(g)) {
     check_inputs(graph, neighbors, costs, sources, layout.classes);
-    relax = &ctx.pipeline(shaders::distance_relax(), 7, sizeof(RelaxPush));
+    relax = &ctx.pipeline(shaders::distance_relax(), 8, sizeof(RelaxPush));
     finalize = &ctx.pipeline(shaders::distance_finalize(), 1, sizeof(FinalizePush));
+    init = &ctx.pipeline(shaders::distance_init(), 2, sizeof(InitPush));
     seed = &ctx.pipeline(shaders::distance_seed(), 2, sizeof(SeedPush));
-    if (relax->invocations_per_group() != kBrickVoxels)
-      fail(ErrorKind::Internal, "distance_relax.comp and brick_layout.hpp disagree on the brick size");
+    if (relax->invocations_per_group() != kEntriesPerGroup)
+      fail(ErrorKind::Internal, "distance_relax.comp and gpu_distance.cpp disagree on the workgroup size");
 
     stride = uint64_t(layout.bricks) * kBrickVoxels;
     const uint64_t range = ctx.info().max_storage_buffer_range;
@@ -96,10 +102,13 @@ struct Solver {
 
     slot_class = Buffer(ctx, layout.slot_class.size() * 4, MemoryUse::DeviceLocal, "voxel classes of the bricks");
     slot_class.upload(layout.slot_class);
+    brick_class = Buffer(ctx, layout.brick_class.size() * 4, MemoryUse::DeviceLocal, "muscle class of the bricks");
+    brick_class.upload(layout.brick_class);
     neighbor = Buffer(ctx, layout.neighbor.size() * 4, MemoryUse::DeviceLocal, "brick neighbour table");
     neighbor.upload(layout.neighbor);
     control = Buffer(ctx, kControlWords * 4, MemoryUse::HostVisible, "relaxation control words");
-    costs_buf = Buffer(ctx, uint64_t(group_size) * layout.classes * 16, MemoryUse::DeviceLocal, "step costs per bone");
+    costs_buf = Buffer(ctx, uint64_t(group_size) * (layout.classes + 1) * 16, MemoryUse::DeviceLocal,
+                       "step costs per bone");
     const uint64_t capacity = uint64_t(group_size) * layout.bricks;
     lists = Buffer(ctx, 2 * capacity * 4, MemoryUse::DeviceLocal, "active brick lists");
     stamps = Buffer(ctx, capacity * 4, MemoryUse::DeviceLocal, "active brick stamps");
@@ -112,11 +121,18 @@ struct Solver {
   // Solves bones [first, first + count) into `dist` (bone b - first at slots [(b - first) * stride, ...)).
   void solve_group(size_t first, uint32_t count) {
     const uint32_t nbricks = layout.bricks;
-    // Step costs (uvec4 per bone and class).
-    std::vector<uint32_t> cost_words(size_t(count) * layout.classes * 4, 0);
-    for (uint32_t b = 0; b < count; ++b)
+    // Step costs (uvec4 per bone and class), then per bone the cheapest step of each kind.
+    const size_t bounds = size_t(count) * layout.classes;
+    std::vector<uint32_t> cost_words((bounds + count) * 4, 0);
+    for (uint32_t b = 0; b < count; ++b) {
+      for (int k = 0; k < 3; ++k) cost_words[(bounds + b) * 4 + k] = kUnreached;
       for (uint32_t c = 0; c < layout.classes; ++c)
-        for (int k = 0; k < 3; ++k) cost_words[(size_t(b) * layout.classes + c) * 4 + k] = costs[first + b][c][k];
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t x = costs[first + b][c][k];
+          cost_words[(size_t(b) * layout.classes + c) * 4 + k] = x;
+          cost_words[(bounds + b) * 4 + k] = std::min(cost_words[(bounds + b) * 4 + k], x);
+        }
+    }
     costs_buf.upload(cost_words);
 
     // Sources, and the first active list: the bricks holding a source and their neighbours.
@@ -145,14 +161,16 @@ struct Solver {
     const uint32_t max_x = ctx.info().max_workgroup_count[0];
     const uint32_t n0 = uint32_t(initial.size());
     ctl[kCtrlCount + 0] = n0;
-    ctl[kCtrlArgs + 0] = std::min(n0, max_x);
-    ctl[kCtrlArgs + 1] = n0 == 0 ? 1 : (n0 + std::min(n0, max_x) - 1) / std::min(n0, max_x);
+    const uint32_t groups0 = (n0 + kEntriesPerGroup - 1) / kEntriesPerGroup;
+    ctl[kCtrlArgs + 0] = std::min(groups0, max_x);
+    ctl[kCtrlArgs + 1] = groups0 == 0 ? 1 : (groups0 + std::min(groups0, max_x) - 1) / std::min(groups0, max_x);
     ctl[kCtrlArgs + 2] = 1;
     uint32_t current = n0;  // length of the list the next pass processes
 
     CommandRecorder rec(ctx);
     const uint64_t dist_bytes = uint64_t(count) * stride * 4;
-    rec.fill(dist, 0xFFFFFFFFu, 0, dist_bytes);
+    rec.dispatch(*init, {BufferRange(dist, 0, dist_bytes), slot_class}, InitPush{uint32_t(count * stride), uint32_t(stride)},
+                 count * stride);
     rec.fill(stamps, 0);
     rec.barrier();
     if (!seed_index.empty()) {
@@ -166,17 +184,19 @@ struct Solver {
     uint32_t parity = 0, stamp = 1, batch = 8;
     uint64_t passes_here = 0;
     const RelaxPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), uint32_t(neighbors),
-                         getenv("AIW_LI") ? uint32_t(atoi(getenv("AIW_LI"))) : kLocalIterations};
+                         getenv("AIW_LI") ? uint32_t(atoi(getenv("AIW_LI"))) : kLocalIterations, uint32_t(bounds)};
     while (current > 0) {
       rec.timestamp();
       for (uint32_t k = 0; k < batch; ++k) {
         RelaxPush push = base;
         push.parity = parity;
         push.stamp = ++stamp;
-        rec.dispatch_indirect(*relax, {BufferRange(dist, 0, dist_bytes), slot_class, costs_buf, neighbor, lists, stamps, control},
+        rec.dispatch_indirect(*relax,
+                              {BufferRange(dist, 0, dist_bytes), slot_class, brick_class, costs_buf, neighbor, lists,
+                               stamps, control},
                               push, control, (kCtrlArgs + 3 * parity) * 4);
         rec.barrier();
-        rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k}, 1);
+        rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k, kEntriesPerGroup}, 1);
         rec.barrier();
         parity ^= 1;
       }
@@ -198,7 +218,7 @@ struct Solver {
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);
     ++stats.bone_groups;
-    if (getenv("AIW_LI")) fprintf(stderr, "rounds %u visits %lu\n", ctl[14], stats.brick_visits);
+    if (getenv("AIW_LI")) fprintf(stderr, "improving visits %u unsettled %u visits %lu\n", ctl[14], ctl[15], stats.brick_visits);
   }
 
   // Solves every group in turn and hands each to `done(first, count)` while its fields are in `dist`.
@@ -250,7 +270,10 @@ std::vector<std::vector<uint32_t>> anatomic_distance_gpu(
       std::vector<uint32_t>& d = out[first + b];
       d.resize(graph.size());
       const uint32_t* f = field.data() + size_t(b) * solver.stride;
-      for (size_t c = 0; c < graph.size(); ++c) d[c] = f[solver.layout.slot_of_compact[c]];
+      for (size_t c = 0; c < graph.size(); ++c) {
+        const uint32_t x = f[solver.layout.slot_of_compact[c]];
+        d[c] = x >= kFar ? kUnreached : x;
+      }
     }
   });
   st.wall_ms = ms_since(t0);

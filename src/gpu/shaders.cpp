@@ -4,6 +4,7 @@
 #include <cstdint>  // the generated headers use uint32_t without including it
 
 #include "shaders/distance_finalize.h"
+#include "shaders/distance_init.h"
 #include "shaders/distance_relax.h"
 #include "shaders/distance_sample.h"
 #include "shaders/distance_seed.h"
@@ -15,6 +16,7 @@ namespace aiw::shaders {
   ShaderCode name() { return {#name, name##_spv, sizeof(name##_spv)}; }
 AIW_SHADER(distance_relax)
 AIW_SHADER(distance_finalize)
+AIW_SHADER(distance_init)
 AIW_SHADER(distance_seed)
 AIW_SHADER(distance_sample)
 AIW_SHADER(test_iota)

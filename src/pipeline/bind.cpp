@@ -14,6 +14,7 @@
 #include "cpu/anatomic_distance.hpp"
 #include "cpu/voxelize.hpp"
 #include "pipeline/sampling.hpp"
+#include "gpu/gpu_voxelize.hpp"
 #include "gpu/gpu_weights.hpp"
 #include "pipeline/solve.hpp"
 #include "pipeline/sources.hpp"
@@ -85,6 +86,36 @@ struct SolveBone {
   std::vector<uint32_t> sources;
 };
 
+// --verify: the first voxel where the GPU grid differs from the CPU's.
+template <class T>
+void verify_grid(const GridSpec& grid, const std::vector<T>& gpu, const std::vector<T>& cpu, const std::string& what) {
+  for (size_t i = 0; i < cpu.size(); ++i)
+    if (gpu[i] != cpu[i]) {
+      const glm::ivec3 c = grid.coord(int64_t(i));
+      fail(ErrorKind::Internal, "--verify: the GPU and CPU voxelizations of " + what + " differ at voxel (" +
+                                    std::to_string(c.x) + ", " + std::to_string(c.y) + ", " + std::to_string(c.z) +
+                                    "): GPU " + std::to_string(int(gpu[i])) + ", CPU " + std::to_string(int(cpu[i])));
+    }
+}
+
+// Stage 1 for the skin on the chosen path (Exterior/Interior/Boundary per voxel).
+std::vector<VoxelClass> skin_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
+                                    Progress& progress) {
+  if (!opt.gpu) return voxelize_skin(grid, mesh, [&](double f) { progress.update(f); });
+  std::vector<VoxelClass> cls = voxelize_skin_gpu(*opt.gpu, grid, mesh);
+  if (opt.verify) verify_grid(grid, cls, voxelize_skin(grid, mesh), "the skin");
+  return cls;
+}
+
+// The occupancy of a bone or muscle mesh on the chosen path; `what` names it in errors.
+std::vector<uint8_t> occupancy_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
+                                      const std::string& what) {
+  if (!opt.gpu) return voxelize_occupancy(grid, mesh);
+  std::vector<uint8_t> occ = voxelize_occupancy_gpu(*opt.gpu, grid, mesh);
+  if (opt.verify) verify_grid(grid, occ, voxelize_occupancy(grid, mesh), what);
+  return occ;
+}
+
 // --verify: the GPU weights must equal the CPU's bit for bit.
 void verify_weights(const std::vector<VertexWeights>& gpu, const std::vector<VertexWeights>& cpu) {
   for (size_t v = 0; v < cpu.size(); ++v) {
@@ -129,7 +160,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
   // Stage: voxelize the skin.
   progress.stage(skin_label + ": voxelize skin at " + std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) +
                  "x" + std::to_string(grid.dims.z));
-  const std::vector<VoxelClass> cls = voxelize_skin(grid, welded.mesh, [&](double f) { progress.update(f); });
+  const std::vector<VoxelClass> cls = skin_voxels(grid, welded.mesh, opt, progress);
   progress.end();
   size_t counts[3] = {0, 0, 0};
   for (VoxelClass c : cls) ++counts[int(c)];
@@ -153,7 +184,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       if (!inside_grid(grid, mu.mesh))
         fail(ErrorKind::Input, anatomy->path + ": muscle '" + mu.name + "' (" + mu.source +
                                    ") reaches outside the skin's bounding box; check the manifest's units and transform");
-      const std::vector<uint8_t> occ = voxelize_occupancy(grid, mu.mesh);
+      const std::vector<uint8_t> occ = occupancy_voxels(grid, mu.mesh, opt, "muscle '" + mu.name + "'");
       size_t n = 0;
       for (size_t i = 0; i < occ.size(); ++i)
         if (occ[i] && cls[i] != VoxelClass::Exterior) muscle_masks[i] |= uint64_t(1) << m, ++n;
@@ -165,7 +196,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       if (!inside_grid(grid, bo.mesh))
         fail(ErrorKind::Input, anatomy->path + ": bone '" + bo.name + "' (" + bo.source +
                                    ") lies outside the skin's bounding box; check the manifest's units and transform");
-      bone_occupancy.push_back(voxelize_occupancy(grid, bo.mesh));
+      bone_occupancy.push_back(occupancy_voxels(grid, bo.mesh, opt, "bone '" + bo.name + "'"));
       size_t total = 0, inside = 0;
       for (size_t i = 0; i < cls.size(); ++i)
         if (bone_occupancy.back()[i]) ++total, inside += cls[i] != VoxelClass::Exterior;

@@ -113,8 +113,9 @@ std::vector<double> sample(const Sampler& s, double t, bool quaternion) {
 std::pair<double, double> animation_range(const GltfDocument& doc, int animation) {
   double lo = 1e300, hi = -1e300;
   const auto& anim = doc.model.animations.at(size_t(animation));
-  for (size_t i = 0; i < anim.samplers.size(); ++i) {
-    const Sampler s = read_sampler(doc, animation, int(i));
+  for (const auto& ch : anim.channels) {  // node transforms only: morph-target weights do not pose a skeleton
+    if (ch.target_path != "translation" && ch.target_path != "rotation" && ch.target_path != "scale") continue;
+    const Sampler s = read_sampler(doc, animation, ch.sampler);
     lo = std::min(lo, s.times.front());
     hi = std::max(hi, s.times.back());
   }

@@ -30,7 +30,7 @@ std::vector<NodePose> rest_pose(const GltfDocument& doc);
 
 // The index of an animation by name (or by decimal index); throws Error(Usage) listing the animations.
 int find_animation(const GltfDocument& doc, const std::string& name_or_index);
-// [start, end] of an animation's keyframe times.
+// [start, end] of the key times of an animation's node channels (translation, rotation, scale).
 std::pair<double, double> animation_range(const GltfDocument& doc, int animation);
 // Overrides the animated channels of `pose` with animation `animation` sampled at `time` (clamped to its
 // range). Throws Error(Input) for a malformed sampler.

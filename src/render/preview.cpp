@@ -41,21 +41,6 @@ WeightSet original_weight_set(const GltfDocument& doc, const std::string& label)
   return s;
 }
 
-std::pair<double, double> pose_time_range(const GltfDocument& doc, int animation) {
-  const auto& anim = doc.model.animations.at(size_t(animation));
-  double lo = 1e300, hi = -1e300;
-  for (const auto& ch : anim.channels) {
-    if (ch.target_path != "translation" && ch.target_path != "rotation" && ch.target_path != "scale") continue;
-    if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size()) continue;
-    int c = 0;
-    const auto t = read_accessor_values(doc.model, anim.samplers[ch.sampler].input,
-                                        doc.path + ": animation " + std::to_string(animation) + " input", c);
-    for (double x : t) lo = std::min(lo, x), hi = std::max(hi, x);
-  }
-  if (lo > hi) return {0.0, 0.0};
-  return {lo, hi};
-}
-
 namespace {
 
 const Rgb kInk{30, 30, 30};
@@ -196,7 +181,7 @@ std::vector<Frame> make_frames(const GltfDocument& doc, const PreviewOptions& o,
     if (doc.model.animations.empty())
       fail(ErrorKind::Usage, doc.path + " has no animation to take --frames from; use --pose FILE or the rest pose");
     const int anim = find_animation(doc, o.animation.empty() ? "0" : o.animation);
-    const auto [t0, t1] = pose_time_range(doc, anim);
+    const auto [t0, t1] = animation_range(doc, anim);
     for (int f = 0; f < o.frames; ++f) {
       const double t = o.frames == 1 ? t0 : t0 + (t1 - t0) * double(f) / double(o.frames - 1);
       auto pose = rest_pose(doc);

@@ -51,10 +51,6 @@ struct WeightSet {
 // The document's own (original) influences. Throws Error(Input) when a primitive has none.
 WeightSet original_weight_set(const GltfDocument& doc, const std::string& label = "");
 
-// [first, last] key time over the translation/rotation/scale channels of an animation (what posing
-// uses; morph-target weight channels are ignored). {0, 0} when it has none.
-std::pair<double, double> pose_time_range(const GltfDocument& doc, int animation);
-
 // The sheet as a picture. `sets` non-empty; each must match the document's primitives and vertex counts
 // (else Error(Input)). Unknown bone: Error(Usage) listing the joints. No device: Error(Device).
 Image render_sheet_image(const GltfDocument& doc, const std::vector<WeightSet>& sets, const PreviewOptions& options);
