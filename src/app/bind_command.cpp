@@ -1,4 +1,5 @@
 // `aiw bind`: read a glTF (and an anatomy manifest), compute weights, write the glTF and a report.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "gpu/vk_context.hpp"
+#include "render/preview.hpp"
 
 namespace aiw {
 
@@ -46,13 +48,25 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
               "run the Vulkan path and the CPU reference and fail, naming the first differing voxel, if they disagree");
   b->add_option("--threads", cmd.options.threads, "worker threads (0: all cores)")->default_val(0);
   b->add_option("--report", cmd.report, "write a JSON report: grid, voxel counts, bones, stage timings, warnings");
+  b->add_option("--preview", cmd.preview,
+                "after the bind, render a PNG sheet of the new weights (dominant joint per vertex, front, back and "
+                "side, in the rest pose and half-way through the first animation)");
   b->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
 }
 
-static void check_output_path(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".glb" && ext != ".gltf")
-    fail(ErrorKind::Usage, "output " + path + " must end in .glb or .gltf");
+// Refuses, before any work, outputs that could not be written: a wrong extension or a missing folder.
+static void check_output_path(const std::string& path, const std::vector<std::string>& extensions) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(path).extension().string();
+  if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
+    std::string list;
+    for (const auto& e : extensions) list += (list.empty() ? "" : " or ") + e;
+    fail(ErrorKind::Usage, "output " + path + " must end in " + list);
+  }
+  const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    fail(ErrorKind::Output, "cannot write " + path + ": folder " + folder.string() + " does not exist");
 }
 
 // The Vulkan device of --device auto|gpu (nullptr for the CPU reference). auto falls back to the CPU
@@ -76,7 +90,9 @@ static std::unique_ptr<VulkanContext> open_device(const BindCommand& cmd, Progre
 
 int run_bind(const BindCommand& cmd) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_output_path(cmd.output);
+  check_output_path(cmd.output, {".glb", ".gltf"});
+  if (!cmd.report.empty()) check_output_path(cmd.report, {".json"});
+  if (!cmd.preview.empty()) check_output_path(cmd.preview, {".png"});
   Progress progress(!cmd.quiet);
   BindOptions opt = cmd.options;
   opt.joints.include = cmd.include_joints;
@@ -105,6 +121,18 @@ int run_bind(const BindCommand& cmd) {
   progress.stage("write " + cmd.output);
   save_gltf(doc, result.influences, cmd.output);
   progress.end();
+
+  if (!cmd.preview.empty()) {
+    progress.stage("render preview " + cmd.preview);
+    PreviewOptions po;
+    po.views = {View::Front, View::Back, View::Side};
+    po.color = PreviewColor::Dominant;
+    po.context = gpu.get();
+    std::vector<WeightSet> sets = {{"new weights", result.influences}};
+    if (!doc.model.animations.empty()) po.frames = 2;  // rest-most and last frame of the first animation
+    render_sheet(doc, sets, po, cmd.preview);
+    progress.end();
+  }
 
   std::vector<std::string> warnings = doc.warnings;
   warnings.insert(warnings.end(), anatomy.warnings.begin(), anatomy.warnings.end());

@@ -9,7 +9,7 @@
 namespace aiw {
 
 struct BindCommand {
-  std::string input, output, anatomy, report;
+  std::string input, output, anatomy, report, preview;
   BindOptions options;
   std::vector<std::string> include_joints, exclude_joints;
   std::string device = "auto";  // auto | gpu | cpu
