@@ -1,16 +1,15 @@
 // End-to-end AIW binds through the real executable: bone meshes as sources, a muscle whose pass
 // penalty pushes a bone's influence back, and the errors of an anatomy that does not fit the skin.
 // The skin is RiggedSimple, a cylinder of radius ~1 along z from -4.6 to 4.6 with joints Bone and Bone.001.
-#include <sys/wait.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "io/gltf_io.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace aiw;
@@ -29,16 +28,12 @@ void write_box(const fs::path& path, glm::dvec3 lo, glm::dvec3 hi) {
 
 struct Run {
   int code;
-  std::string output;
+  std::string output;  // stdout and stderr together
 };
 
 Run run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("aiw-aiw-" + std::to_string(::getpid()) + ".log");
-  const int status = std::system((std::string(AIW_EXE) + " " + args + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  const auto r = aiw::test::run_command(std::string(AIW_EXE) + " " + args);
+  return {r.exit_code, r.output};
 }
 
 fs::path make_anatomy(const std::string& name, double beta, glm::dvec3 upper_lo, glm::dvec3 upper_hi) {

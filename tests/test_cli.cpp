@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/gltf_io.hpp"
+#include "test_util.hpp"
 #include "test_gpu_context.hpp"
 
 namespace fs = std::filesystem;
@@ -24,14 +25,8 @@ struct Run {
 };
 
 Run run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("aiw-cli-" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(AIW_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  const auto r = aiw::test::run_command(std::string(AIW_EXE) + " " + args);
+  return {r.exit_code, r.output};
 }
 
 fs::path scratch(const std::string& name) {

@@ -2,10 +2,8 @@
 #include "pipeline/bind.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <cstring>
-#include <mutex>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <thread>
 #include <unordered_map>
@@ -13,9 +11,9 @@
 #include "core/error.hpp"
 #include "cpu/anatomic_distance.hpp"
 #include "cpu/voxelize.hpp"
-#include "pipeline/sampling.hpp"
 #include "gpu/gpu_voxelize.hpp"
 #include "gpu/gpu_weights.hpp"
+#include "pipeline/sampling.hpp"
 #include "pipeline/solve.hpp"
 #include "pipeline/sources.hpp"
 #include "rig/bind_pose.hpp"
