@@ -1,8 +1,8 @@
-// After each relaxation pass (distance_relax.comp): turns the length of the next active list into
-// the indirect dispatch arguments of the next pass (entries_per_group entries per workgroup, 2D
-// when there are more than max_groups_x groups), empties the
-// list just processed, records the length in the batch history and adds the pass's counts to the
-// 64-bit totals. One invocation.
+// After each relaxation pass (distance_relax.comp, distance_mark.comp): turns the length of the
+// next active list into the indirect dispatch arguments of the next pass (entries_per_group entries
+// per workgroup, 2D when there are more than max_groups_x groups), empties the list just processed,
+// records the length in the batch history and adds the pass's counts to the 64-bit totals.
+// One invocation.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "distance_bricks.glsl"

@@ -1,5 +1,5 @@
-// Starts the distance fields of a group of bones: FAR (not reached yet) at every traversable slot,
-// NOWHERE at the others (see distance_relax.comp): dist[b * stride + s] for s < stride.
+// Starts a bone's distance field: FAR (not reached yet) at every traversable slot, NOWHERE at the
+// others (see distance_relax.comp). The host copies it to the other bones of the group.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
@@ -12,11 +12,10 @@ layout(std430, binding = 0) writeonly buffer Dist { uint dist[]; };
 layout(std430, binding = 1) readonly buffer SlotClass { uint slot_class[]; };
 
 layout(push_constant) uniform Push {
-  uint count;   // bones * stride
-  uint stride;  // slots per bone
+  uint count;  // slots
 } pc;
 
 void main() {
   const uint i = linear_invocation_id(LOCAL_SIZE);
-  if (i < pc.count) dist[i] = slot_class[i % pc.stride] == NOT_TRAVERSABLE ? NOWHERE : FAR;
+  if (i < pc.count) dist[i] = slot_class[i] == NOT_TRAVERSABLE ? NOWHERE : FAR;
 }

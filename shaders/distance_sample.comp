@@ -1,6 +1,6 @@
-// Reads the distances of a group of bones at one voxel per skin vertex:
-// out[v * bones + b] = dist[b * stride + slot[v]], or UNREACHED where slot[v] is NOT_TRAVERSABLE or
-// the voxel was not reached (FAR).
+// Reads the distances of a group of bones at a list of slots (one voxel per skin vertex, or every
+// compact voxel): out[v * bones + b] = dist[b * stride + slot[v]], or UNREACHED where slot[v] is
+// NOT_TRAVERSABLE or the voxel was not reached (FAR). With one bone no division is needed.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
@@ -22,7 +22,8 @@ layout(push_constant) uniform Push {
 void main() {
   const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i >= pc.count) return;
-  const uint v = i / pc.bones, b = i - v * pc.bones;
+  const uint v = pc.bones == 1 ? i : i / pc.bones;
+  const uint b = i - v * pc.bones;
   const uint s = slot[v];
   const uint d = s == NOT_TRAVERSABLE ? UNREACHED : dist[b * pc.stride + s];
   result[i] = d >= FAR ? UNREACHED : d;

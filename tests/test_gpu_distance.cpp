@@ -37,10 +37,18 @@ bool on_border(const GridSpec& g, const glm::ivec3& c) {
   return glm::any(glm::equal(c, glm::ivec3(0))) || glm::any(glm::equal(c, g.dims - 1));
 }
 
+// Muscles: per voxel at random (overlapping, so most bricks mix classes), or in two slabs (whole
+// bricks of one muscle class other than 0).
 void finish(Scene& s, std::mt19937& rng, int muscles) {
   s.muscles.assign(s.cls.size(), 0);
-  if (muscles > 0)
-    for (auto& m : s.muscles) m = rng() % 3 == 0 ? (rng() % (uint64_t(1) << muscles)) : 0;
+  const bool slabs = rng() % 2 == 0;
+  for (int64_t i = 0; i < s.spec.count() && muscles > 0; ++i) {
+    const glm::ivec3 c = s.spec.coord(i);
+    if (slabs)
+      s.muscles[i] = c.x < s.spec.dims.x / 2 ? 1 : (c.z > s.spec.dims.z / 2 ? uint64_t(1) << (muscles - 1) : 0);
+    else
+      s.muscles[i] = rng() % 3 == 0 ? (rng() % (uint64_t(1) << muscles)) : 0;
+  }
   s.graph = build_traversal_graph(s.spec, s.cls, s.muscles, s.classes);
 }
 
@@ -133,9 +141,10 @@ double random_beta(std::mt19937& rng) {
 
 // Solves the problems on the GPU and on the CPU and requires equal fields; returns the stats.
 GpuDistanceStats require_equal(VulkanContext& ctx, const Scene& s, int neighbors, const std::vector<Costs>& costs,
-                               const std::vector<std::vector<uint32_t>>& sources) {
+                               const std::vector<std::vector<uint32_t>>& sources,
+                               const GpuDistanceOptions& options = {}) {
   GpuDistanceStats stats;
-  const auto gpu = anatomic_distance_gpu(ctx, s.graph, neighbors, costs, sources, &stats);
+  const auto gpu = anatomic_distance_gpu(ctx, s.graph, neighbors, costs, sources, &stats, options);
   REQUIRE(gpu.size() == costs.size());
   for (size_t b = 0; b < costs.size(); ++b) {
     DistanceProblem p;
@@ -170,9 +179,9 @@ TEST_CASE("gpu distance: equals Dijkstra on random grids with random muscles", "
   if (!ctx) return;
   std::mt19937 rng(2024);
   const int kinds = 5;
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const int n = 8 + int(rng() % 33);  // 8..40
-    const int muscles = 1 + int(rng() % 4);
+    const int muscles = int(rng() % 4);  // 0..3
     Scene s;
     switch (trial % kinds) {
       case 0: s = random_density(rng, n, 0.9, muscles); break;                 // dense
@@ -186,7 +195,8 @@ TEST_CASE("gpu distance: equals Dijkstra on random grids with random muscles", "
     const int bones = 1 + int(rng() % 4);
     const auto costs = random_costs(rng, s, bones, muscles);
     std::vector<std::vector<uint32_t>> sources;
-    for (int b = 0; b < bones; ++b) sources.push_back(random_sources(rng, s.graph, 1 + int(rng() % 3)));
+    for (int b = 0; b < bones; ++b)  // a few voxels, or a bone-sized blob of them
+      sources.push_back(random_sources(rng, s.graph, rng() % 4 == 0 ? 50 : 1 + int(rng() % 3)));
     INFO("trial " << trial << ", grid " << n << ", kind " << trial % kinds);
     require_equal(*ctx, s, neighbors, costs, sources);
   }
@@ -250,6 +260,53 @@ TEST_CASE("gpu distance: many bones are solved in groups and the sampled read eq
     for (int b = 0; b < bones; ++b)
       differ += sampled[v * bones + b] != (samples[v] < 0 ? kUnreached : full[b][size_t(samples[v])]);
   CHECK(differ == 0);
+  test::check_validation_clean(*ctx);
+}
+
+TEST_CASE("gpu distance: small bone groups, one round per visit and 2D indirect dispatches change nothing", "[gpu]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  std::mt19937 rng(17);
+  const Scene s = random_tubes(rng, 28, 5, 500, 2);
+  const auto costs = random_costs(rng, s, 5, 2);
+  std::vector<std::vector<uint32_t>> sources;
+  for (int b = 0; b < 5; ++b) sources.push_back(random_sources(rng, s.graph, 2));
+  GpuDistanceOptions options;
+  options.bones_per_group = 2;   // three groups
+  options.local_iterations = 1;  // bricks that do not settle in one round list themselves again
+  options.max_groups_x = 1;      // every indirect dispatch is a column of workgroups
+  for (int neighbors : {26, 6}) {
+    const auto stats = require_equal(*ctx, s, neighbors, costs, sources, options);
+    CHECK(stats.bone_groups == 3);
+  }
+  test::check_validation_clean(*ctx);
+}
+
+TEST_CASE("gpu distance: a distance past 32 bits is refused like on the CPU", "[gpu]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  // A straight tube of 12 voxels whose steps cost 2^29 units: the far end lies past 2^32.
+  GridSpec g;
+  g.dims = {14, 3, 3};
+  std::vector<VoxelClass> cls(g.count(), VoxelClass::Exterior);
+  for (int x = 1; x <= 12; ++x) cls[g.index(x, 1, 1)] = VoxelClass::Interior;
+  MuscleClasses classes;
+  const TraversalGraph graph = build_traversal_graph(g, cls, {}, classes);
+  const std::vector<Costs> costs = {{{1u << 29, 1u << 29, 1u << 29}}};
+  DistanceProblem p;
+  p.graph = &graph;
+  p.class_costs = costs[0];
+  p.sources = {0};
+  for (int neighbors : {26, 6}) {
+    p.neighbors = neighbors;
+    CHECK_THROWS_AS(anatomic_distance_dijkstra(p), Error);
+    try {
+      anatomic_distance_gpu(*ctx, graph, neighbors, costs, {{0}});
+      FAIL("the GPU accepted a distance past 32 bits");
+    } catch (const Error& e) {
+      CHECK(e.kind() == ErrorKind::Bind);
+    }
+  }
   test::check_validation_clean(*ctx);
 }
 

@@ -1,9 +1,12 @@
 // A hidden timing ([.bench]): the anatomic distance of every bone of CesiumMan, voxelized at 256
 // (AIW_BENCH_RESOLUTION to change), by CPU Dijkstra (one thread per core, as pipeline/bind.cpp
-// runs it) and by the GPU relaxation (no validation layer; the first GPU run includes the pipeline
-// JIT and is reported apart). Requires equal fields. Run: aiw_tests "[.bench]" -s
+// runs it) and by the GPU relaxation (no validation layer; the first GPU call, which creates the
+// pipelines, is reported apart), AIW_BENCH_RUNS (5) times each, alternating; AIW_BENCH_NEIGHBORS
+// (26) picks the neighbourhood. Requires equal fields.
+// Run: aiw_tests "[.bench]"  (prints to stdout)
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -69,14 +72,12 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
       if (!s.empty()) sources.push_back(std::move(s));
     }
   const std::vector<std::vector<std::array<uint32_t, 3>>> costs(sources.size(), class_step_costs(classes, {}));
-  const int neighbors = 26;
+  const int neighbors = std::getenv("AIW_BENCH_NEIGHBORS") ? std::atoi(std::getenv("AIW_BENCH_NEIGHBORS")) : 26;
 
-  // CPU: one Dijkstra per bone, bones spread over the cores.
+  // CPU: one Dijkstra per bone, bones spread over the cores (as pipeline/bind.cpp runs it).
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::vector<uint32_t>> cpu(sources.size());
-  auto t0 = std::chrono::steady_clock::now();
-  double c0 = cpu_ms();
-  {
+  auto cpu_solve = [&] {
+    std::vector<std::vector<uint32_t>> out(sources.size());
     std::atomic<size_t> next{0};
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t)
@@ -87,37 +88,62 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
           p.neighbors = neighbors;
           p.class_costs = costs[b];
           p.sources = sources[b];
-          cpu[b] = anatomic_distance_dijkstra(p);
+          out[b] = anatomic_distance_dijkstra(p);
         }
       });
     for (auto& th : pool) th.join();
-  }
-  const double cpu_wall_ms = ms_since(t0), cpu_cpu_ms = cpu_ms() - c0;
+    return out;
+  };
+  std::vector<int32_t> samples;  // one voxel in ten, like vertices reading their voxels
+  for (size_t i = 0; i < graph.size(); i += 10) samples.push_back(int32_t(i));
 
   VulkanContext ctx;
-  GpuDistanceStats first, stats;
+  GpuDistanceStats first, stats, sampled_stats;
+  const auto t_first = std::chrono::steady_clock::now();
   anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &first);
-  t0 = std::chrono::steady_clock::now();
-  c0 = cpu_ms();
-  const auto gpu = anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &stats);
-  const double gpu_ms = ms_since(t0), gpu_cpu_ms = cpu_ms() - c0;
-  GpuDistanceStats sampled_stats;
-  std::vector<int32_t> samples;
-  for (size_t i = 0; i < graph.size(); i += 10) samples.push_back(int32_t(i));
-  anatomic_distance_gpu_sampled(ctx, graph, neighbors, costs, sources, samples, &sampled_stats);
+  const double first_ms = ms_since(t_first);
+
+  // Alternate the runs (the cores are shared with other work) and keep the best and the median.
+  const int runs = std::getenv("AIW_BENCH_RUNS") ? std::atoi(std::getenv("AIW_BENCH_RUNS")) : 5;
+  std::vector<double> cpu_wall, cpu_time, gpu_wall, gpu_time, sampled_wall;
+  std::vector<std::vector<uint32_t>> cpu, gpu;
+  for (int r = 0; r < runs; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    double c0 = cpu_ms();
+    cpu = cpu_solve();
+    cpu_wall.push_back(ms_since(t0));
+    cpu_time.push_back(cpu_ms() - c0);
+    t0 = std::chrono::steady_clock::now();
+    c0 = cpu_ms();
+    gpu = anatomic_distance_gpu(ctx, graph, neighbors, costs, sources, &stats);
+    gpu_wall.push_back(ms_since(t0));
+    gpu_time.push_back(cpu_ms() - c0);
+    t0 = std::chrono::steady_clock::now();
+    anatomic_distance_gpu_sampled(ctx, graph, neighbors, costs, sources, samples, &sampled_stats);
+    sampled_wall.push_back(ms_since(t0));
+  }
+  auto best = [](std::vector<double> v) { return *std::min_element(v.begin(), v.end()); };
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
 
   double mean_active = 0;
   for (uint32_t a : stats.active_per_pass) mean_active += a;
   mean_active /= std::max<size_t>(1, stats.active_per_pass.size());
   std::cout << "device: " << ctx.info().summary() << "grid " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z
             << " (resolution " << resolution << "), " << graph.size() << " traversable voxels, " << sources.size()
-            << " bones, " << neighbors << " neighbours\n"
-            << "CPU Dijkstra, " << threads << " threads: " << cpu_wall_ms << " ms wall, " << cpu_cpu_ms << " ms CPU time\n"
-            << "GPU first call (with pipeline JIT): " << first.wall_ms << " ms\n"
-            << "GPU: " << gpu_ms << " ms wall, " << gpu_cpu_ms << " ms CPU time; " << stats.summary() << "\n"
-            << "GPU: mean active (brick, bone) entries per pass " << mean_active << ", voxel updates/s "
+            << " bones, " << neighbors << " neighbours; best / median of " << runs << " runs\n"
+            << "CPU Dijkstra, " << threads << " threads: " << best(cpu_wall) << " / " << median(cpu_wall)
+            << " ms wall, " << best(cpu_time) << " / " << median(cpu_time) << " ms CPU time\n"
+            << "GPU full fields: " << best(gpu_wall) << " / " << median(gpu_wall) << " ms wall, " << best(gpu_time)
+            << " / " << median(gpu_time) << " ms CPU time (first call, with pipeline creation: " << first_ms
+            << " ms)\n"
+            << "GPU sampled at " << samples.size() << " voxels: " << best(sampled_wall) << " / " << median(sampled_wall)
+            << " ms wall\n"
+            << "GPU last run: " << stats.summary() << "\n"
+            << "GPU last run: mean active (brick, bone) entries per pass " << mean_active << ", voxel updates/s "
             << double(stats.voxel_updates) / (stats.device_ms * 1e-3) << ", brick visits per brick per bone "
-            << double(stats.brick_visits) / (double(stats.bricks) * double(sources.size())) << "\n"
-            << "GPU sampled (" << samples.size() << " samples): " << sampled_stats.wall_ms << " ms wall\n";
+            << double(stats.brick_visits) / (double(stats.bricks) * double(sources.size())) << "\n";
   REQUIRE(gpu == cpu);
 }

@@ -37,19 +37,25 @@ TEST_CASE("gpu layer: the device reports the limits the kernels rely on", "[gpu]
 }
 
 TEST_CASE("gpu layer: buffers round-trip through staging and through mapping", "[gpu]") {
-  VulkanContext* ctx = test::gpu_test_context();
-  if (!ctx) return;
+  VulkanContext* shared = test::gpu_test_context();
+  if (!shared) return;
+  ContextOptions staged_options;
+  staged_options.validation = true;
+  staged_options.force_staging = true;  // lavapipe's memory is host-visible: force the staging copies
+  VulkanContext staged(staged_options);
   std::vector<uint32_t> data(1000);
   std::iota(data.begin(), data.end(), 7u);
-  for (MemoryUse use : {MemoryUse::DeviceLocal, MemoryUse::HostVisible}) {
-    Buffer b(*ctx, 4096 * 4, use, "round trip");
-    b.upload(data, 40);
-    CHECK(b.download_vector<uint32_t>(1000, 40) == data);
-    Buffer moved = std::move(b);
-    CHECK(b.handle() == VK_NULL_HANDLE);
-    CHECK(moved.download_vector<uint32_t>(3, 44) == std::vector<uint32_t>{8, 9, 10});
-  }
-  test::check_validation_clean(*ctx);
+  for (VulkanContext* ctx : {shared, &staged})
+    for (MemoryUse use : {MemoryUse::DeviceLocal, MemoryUse::HostVisible}) {
+      Buffer b(*ctx, 4096 * 4, use, "round trip");
+      b.upload(data, 40);
+      CHECK(b.download_vector<uint32_t>(1000, 40) == data);
+      Buffer moved = std::move(b);
+      CHECK(b.handle() == VK_NULL_HANDLE);
+      CHECK(moved.download_vector<uint32_t>(3, 44) == std::vector<uint32_t>{8, 9, 10});
+    }
+  test::check_validation_clean(*shared);
+  test::check_validation_clean(staged);
 }
 
 TEST_CASE("gpu layer: a dispatch past the workgroup-count limit is split in 2D and covers every element", "[gpu]") {

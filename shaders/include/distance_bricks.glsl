@@ -12,6 +12,8 @@
 #define HALO (BRICK + 2)
 #define HALO_VOXELS (HALO * HALO * HALO)
 
+#define ENTRIES_PER_GROUP 32  // workgroup size of the pass kernels: one (brick, bone) entry per invocation
+
 #define UNREACHED 0xFFFFFFFFu       // kUnreached, in results
 #define NOT_TRAVERSABLE 0xFFFFFFFFu  // slot class of a voxel that is no part of the graph
 #define MIXED 0xFFFFFFFFu            // brick class of a brick whose voxels differ in class
@@ -21,10 +23,10 @@
 // Words of the control buffer.
 #define CTRL_COUNT 0          // [2]: entries in list half 0 / 1
 #define CTRL_ARGS 2           // [2][3]: VkDispatchIndirectCommand for list half 0 / 1
-#define CTRL_OVERFLOW 8       // nonzero: a distance reached 2^32 - 1
+#define CTRL_OVERFLOW 8       // nonzero: a candidate distance reached FAR (see distance_pass.glsl)
 #define CTRL_UPDATES 9        // voxel values lowered in the current pass
 #define CTRL_UPDATES_TOTAL 10 // [2]: 64-bit total (lo, hi)
-#define CTRL_VISITS_TOTAL 12  // [2]: 64-bit total of (brick, bone) workgroups run (lo, hi)
+#define CTRL_VISITS_TOTAL 12  // [2]: 64-bit total of (brick, bone) entries visited after the first pass (lo, hi)
 #define CTRL_HISTORY 16       // [history capacity]: list length after each pass of the batch
 
 #endif

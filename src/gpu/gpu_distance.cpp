@@ -21,20 +21,20 @@ constexpr uint32_t kCtrlCount = 0, kCtrlArgs = 2, kCtrlOverflow = 8, kCtrlUpdate
                    kCtrlHistory = 16;
 constexpr uint32_t kHistory = 64;                 // most passes per batch (one history word each)
 constexpr uint32_t kControlWords = kCtrlHistory + kHistory;
-constexpr uint32_t kLocalIterations = 8;          // sweep rounds per brick visit (<= 16, see the shader)
-constexpr uint32_t kEntriesPerGroup = 64;         // distance_relax.comp's workgroup size
+constexpr uint32_t kEntriesPerGroup = 32;         // ENTRIES_PER_GROUP: workgroup size of relax and mark
+constexpr uint32_t kMaxLocalIterations = 16;      // keeps every loop of the shaders tiny (lavapipe's cut)
 constexpr uint32_t kFar = 0xFFFFFFFEu;            // a traversable voxel not reached (distance_bricks.glsl)
 constexpr uint32_t kMaxBonesPerGroup = 64;
 constexpr uint64_t kMaxPasses = 10'000'000;       // a guard only: the passes stop when nothing changes
 
-struct RelaxPush {
-  uint32_t parity, stamp, nbricks, nclasses, list_capacity, neighbors, local_iterations, lower_bounds;
+struct PassPush {  // shaders/include/distance_pass.glsl
+  uint32_t parity, stamp, nbricks, nclasses, list_capacity, local_iterations, lower_bounds;
 };
 struct FinalizePush {
   uint32_t parity, max_groups_x, history_index, entries_per_group;
 };
 struct InitPush {
-  uint32_t count, stride;
+  uint32_t count;
 };
 struct SeedPush {
   uint32_t count;
@@ -43,6 +43,9 @@ struct SamplePush {
   uint32_t count, bones, stride;
 };
 
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
 std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 void check_inputs(const TraversalGraph& graph, int neighbors,
@@ -62,6 +65,16 @@ void check_inputs(const TraversalGraph& graph, int neighbors,
   }
 }
 
+// True (and the stats filled) when there is no voxel or no bone: then no device work is needed.
+bool nothing_to_solve(const TraversalGraph& graph, int neighbors,
+                      const std::vector<std::vector<std::array<uint32_t, 3>>>& costs,
+                      const std::vector<std::vector<uint32_t>>& sources, GpuDistanceStats& stats) {
+  if (graph.size() != 0 && !costs.empty()) return false;
+  check_inputs(graph, neighbors, costs, sources, 0);
+  stats.bones = uint32_t(costs.size());
+  return true;
+}
+
 // Everything a solve keeps on the device across bone groups.
 struct Solver {
   VulkanContext& ctx;
@@ -70,22 +83,28 @@ struct Solver {
   const std::vector<std::vector<std::array<uint32_t, 3>>>& costs;
   const std::vector<std::vector<uint32_t>>& sources;
   GpuDistanceStats& stats;
-
+  uint32_t local_iterations, max_groups_x;
   BrickLayout layout;
   uint64_t stride = 0;  // slots per bone
   uint32_t group_size = 0;
-  const ComputePipeline *relax = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
-  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, dist, seeds;
+  const ComputePipeline *relax = nullptr, *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
+  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds;
 
   Solver(VulkanContext& c, const TraversalGraph& g, int n, const std::vector<std::vector<std::array<uint32_t, 3>>>& co,
-         const std::vector<std::vector<uint32_t>>& so, GpuDistanceStats& st)
-      : ctx(c), graph(g), neighbors(n), costs(co), sources(so), stats(st), layout(make_brick_layout(g)) {
+         const std::vector<std::vector<uint32_t>>& so, GpuDistanceStats& st, const GpuDistanceOptions& opt)
+      : ctx(c), graph(g), neighbors(n), costs(co), sources(so), stats(st),
+        local_iterations(std::clamp<uint32_t>(opt.local_iterations, 1, kMaxLocalIterations)),
+        max_groups_x(opt.max_groups_x ? std::min(opt.max_groups_x, c.info().max_workgroup_count[0])
+                                      : c.info().max_workgroup_count[0]),
+        layout(make_brick_layout(g)) {
     check_inputs(graph, neighbors, costs, sources, layout.classes);
-    relax = &ctx.pipeline(shaders::distance_relax(), 8, sizeof(RelaxPush));
+    const std::vector<uint32_t> spec = {uint32_t(neighbors)};  // NEIGHBORS
+    relax = &ctx.pipeline(shaders::distance_relax(), 8, sizeof(PassPush), spec);
+    mark = &ctx.pipeline(shaders::distance_mark(), 7, sizeof(PassPush), spec);
     finalize = &ctx.pipeline(shaders::distance_finalize(), 1, sizeof(FinalizePush));
     init = &ctx.pipeline(shaders::distance_init(), 2, sizeof(InitPush));
     seed = &ctx.pipeline(shaders::distance_seed(), 2, sizeof(SeedPush));
-    if (relax->invocations_per_group() != kEntriesPerGroup)
+    if (relax->invocations_per_group() != kEntriesPerGroup || mark->invocations_per_group() != kEntriesPerGroup)
       fail(ErrorKind::Internal, "distance_relax.comp and gpu_distance.cpp disagree on the workgroup size");
 
     stride = uint64_t(layout.bricks) * kBrickVoxels;
@@ -97,6 +116,7 @@ struct Solver {
                                   " per bone on the GPU, more than the device binds at once (" + mib(range) +
                                   "); lower the resolution or run the distance on the CPU");
     group_size = uint32_t(std::min<uint64_t>({costs.size(), range / per_bone, kMaxBonesPerGroup}));
+    if (opt.bones_per_group) group_size = std::min(group_size, opt.bones_per_group);
     stats.bones = uint32_t(costs.size());
     stats.bricks = layout.bricks;
 
@@ -112,6 +132,7 @@ struct Solver {
     const uint64_t capacity = uint64_t(group_size) * layout.bricks;
     lists = Buffer(ctx, 2 * capacity * 4, MemoryUse::DeviceLocal, "active brick lists");
     stamps = Buffer(ctx, capacity * 4, MemoryUse::DeviceLocal, "active brick stamps");
+    visits = Buffer(ctx, capacity * 4, MemoryUse::DeviceLocal, "brick visit flags");
     dist = Buffer(ctx, uint64_t(group_size) * per_bone, MemoryUse::DeviceLocal,
                   "distance fields of " + std::to_string(group_size) + " bones");
   }
@@ -158,7 +179,7 @@ struct Solver {
     if (!initial.empty()) lists.upload(initial);
     uint32_t* ctl = control_words();
     std::memset(ctl, 0, kControlWords * 4);
-    const uint32_t max_x = ctx.info().max_workgroup_count[0];
+    const uint32_t max_x = max_groups_x;
     const uint32_t n0 = uint32_t(initial.size());
     ctl[kCtrlCount + 0] = n0;
     const uint32_t groups0 = (n0 + kEntriesPerGroup - 1) / kEntriesPerGroup;
@@ -169,8 +190,10 @@ struct Solver {
 
     CommandRecorder rec(ctx);
     const uint64_t dist_bytes = uint64_t(count) * stride * 4;
-    rec.dispatch(*init, {BufferRange(dist, 0, dist_bytes), slot_class}, InitPush{uint32_t(count * stride), uint32_t(stride)},
-                 count * stride);
+    // Bone 0's field from the slot classes, copied to the other bones of the group.
+    rec.dispatch(*init, {BufferRange(dist, 0, stride * 4), slot_class}, InitPush{uint32_t(stride)}, stride);
+    rec.barrier();
+    for (uint32_t b = 1; b < count; ++b) rec.copy(dist, dist, stride * 4, 0, b * stride * 4);
     rec.fill(stamps, 0);
     rec.barrier();
     if (!seed_index.empty()) {
@@ -183,18 +206,21 @@ struct Solver {
 
     uint32_t parity = 0, stamp = 1, batch = 8;
     uint64_t passes_here = 0;
-    const RelaxPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), uint32_t(neighbors),
-                         getenv("AIW_LI") ? uint32_t(atoi(getenv("AIW_LI"))) : kLocalIterations, uint32_t(bounds)};
+    const PassPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), local_iterations,
+                        uint32_t(bounds)};
     while (current > 0) {
       rec.timestamp();
       for (uint32_t k = 0; k < batch; ++k) {
-        RelaxPush push = base;
+        PassPush push = base;
         push.parity = parity;
         push.stamp = ++stamp;
-        rec.dispatch_indirect(*relax,
-                              {BufferRange(dist, 0, dist_bytes), slot_class, brick_class, costs_buf, neighbor, lists,
-                               stamps, control},
-                              push, control, (kCtrlArgs + 3 * parity) * 4);
+        const uint64_t args = (kCtrlArgs + 3 * parity) * 4;
+        const BufferRange field(dist, 0, dist_bytes);
+        rec.dispatch_indirect(*relax, {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits},
+                              push, control, args);
+        rec.barrier();
+        rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control,
+                              args);
         rec.barrier();
         rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k, kEntriesPerGroup}, 1);
         rec.barrier();
@@ -218,7 +244,6 @@ struct Solver {
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);
     ++stats.bone_groups;
-    if (getenv("AIW_LI")) fprintf(stderr, "improving visits %u unsettled %u visits %lu\n", ctl[14], ctl[15], stats.brick_visits);
   }
 
   // Solves every group in turn and hands each to `done(first, count)` while its fields are in `dist`.
@@ -230,10 +255,6 @@ struct Solver {
     }
   }
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -248,32 +269,36 @@ std::string GpuDistanceStats::summary() const {
 std::vector<std::vector<uint32_t>> anatomic_distance_gpu(
     VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
     const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
-    const std::vector<std::vector<uint32_t>>& sources_per_bone, GpuDistanceStats* stats) {
+    const std::vector<std::vector<uint32_t>>& sources_per_bone, GpuDistanceStats* stats,
+    const GpuDistanceOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   GpuDistanceStats local;
   GpuDistanceStats& st = stats ? *stats : local;
   st = {};
   std::vector<std::vector<uint32_t>> out(class_costs_per_bone.size());
-  if (graph.size() == 0 || class_costs_per_bone.empty()) {
-    neighbor_offsets(neighbors);
-    if (class_costs_per_bone.size() != sources_per_bone.size())
-      fail(ErrorKind::Internal, "GPU distance: cost tables and source lists differ in number");
-    st.bones = uint32_t(out.size());
+  if (nothing_to_solve(graph, neighbors, class_costs_per_bone, sources_per_bone, st)) {
+    for (auto& d : out) d.assign(graph.size(), kUnreached);
     return out;
   }
-  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st);
-  std::vector<uint32_t> field;
+  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st, options);
+  // Each group's fields gathered on the device into compact voxel order, a bone per dispatch (its
+  // rows padded to 64 voxels, so every binding offset stays aligned).
+  const ComputePipeline& gather = ctx.pipeline(shaders::distance_sample(), 3, sizeof(SamplePush));
+  const uint64_t n = graph.size(), row = (n + 63) / 64 * 64;
+  Buffer slots(ctx, n * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
+  slots.upload(solver.layout.slot_of_compact);
+  Buffer compact(ctx, uint64_t(solver.group_size) * row * 4, MemoryUse::DeviceLocal, "distance fields, compact");
   solver.run([&](size_t first, uint32_t count) {
-    field.resize(size_t(count) * solver.stride);
-    solver.dist.download(field.data(), field.size() * 4);
+    CommandRecorder rec(ctx);
+    for (uint32_t b = 0; b < count; ++b)
+      rec.dispatch(gather,
+                   {BufferRange(solver.dist, b * solver.stride * 4, solver.stride * 4), slots,
+                    BufferRange(compact, b * row * 4, n * 4)},
+                   SamplePush{uint32_t(n), 1, uint32_t(solver.stride)}, n);
+    rec.submit_and_wait();
     for (uint32_t b = 0; b < count; ++b) {
-      std::vector<uint32_t>& d = out[first + b];
-      d.resize(graph.size());
-      const uint32_t* f = field.data() + size_t(b) * solver.stride;
-      for (size_t c = 0; c < graph.size(); ++c) {
-        const uint32_t x = f[solver.layout.slot_of_compact[c]];
-        d[c] = x >= kFar ? kUnreached : x;
-      }
+      out[first + b].resize(n);
+      compact.download(out[first + b].data(), n * 4, b * row * 4);
     }
   });
   st.wall_ms = ms_since(t0);
@@ -284,7 +309,7 @@ std::vector<uint32_t> anatomic_distance_gpu_sampled(
     VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
     const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
     const std::vector<std::vector<uint32_t>>& sources_per_bone, const std::vector<int32_t>& sample_voxels,
-    GpuDistanceStats* stats) {
+    GpuDistanceStats* stats, const GpuDistanceOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   GpuDistanceStats local;
   GpuDistanceStats& st = stats ? *stats : local;
@@ -293,14 +318,8 @@ std::vector<uint32_t> anatomic_distance_gpu_sampled(
   std::vector<uint32_t> out(nv * nb, kUnreached);
   for (int32_t s : sample_voxels)
     if (s >= 0 && size_t(s) >= graph.size()) fail(ErrorKind::Internal, "sample voxel index out of range");
-  if (graph.size() == 0 || nb == 0 || nv == 0) {
-    neighbor_offsets(neighbors);
-    if (nb != sources_per_bone.size())
-      fail(ErrorKind::Internal, "GPU distance: cost tables and source lists differ in number");
-    st.bones = uint32_t(nb);
-    return out;
-  }
-  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st);
+  if (nothing_to_solve(graph, neighbors, class_costs_per_bone, sources_per_bone, st) || nv == 0) return out;
+  Solver solver(ctx, graph, neighbors, class_costs_per_bone, sources_per_bone, st, options);
   const ComputePipeline& sample = ctx.pipeline(shaders::distance_sample(), 3, sizeof(SamplePush));
   std::vector<uint32_t> slots(nv);
   for (size_t v = 0; v < nv; ++v)

@@ -2,20 +2,26 @@
 // (src/cpu/anatomic_distance.hpp), with the same contract and the same values, exactly (==).
 //
 // Method: a block Fast Iterative Method (Jeong & Whitaker, "A Fast Iterative Method for Eikonal
-// Equations", SIAM J. Sci. Comput. 2008) adapted to the exact integer graph metric: the graph is cut
-// into bricks of 4^3 voxels (src/gpu/brick_layout.hpp); a list of active (brick, bone) entries is
-// relaxed pass after pass by shaders/distance_relax.comp (pull update d[v] = min(d[v], d[u] + cost),
-// iterated inside the brick in shared memory), which builds the next list on the GPU; the passes run
-// by indirect dispatch and the host reads the list length once per batch of passes. The update is
-// monotone and every value is the length of a real path, so the fixed point the passes reach is the
-// unique shortest-path field: Dijkstra's. Several bones run in the same passes (a group), as many as
-// the device's storage-buffer range allows for their distance fields.
+// Equations", SIAM J. Sci. Comput. 2008) adapted to the exact integer graph metric. The graph is cut
+// into bricks of 4^3 voxels, of which only those holding a traversable voxel are stored
+// (src/gpu/brick_layout.hpp). A list of active (brick, bone) entries, first the bricks around the
+// sources, is worked off pass after pass on the device: shaders/distance_relax.comp relaxes each
+// entry's brick in registers (pull update d[v] = min(d[v], d[u] + cost), Gauss-Seidel sweeps until
+// it settles), shaders/distance_mark.comp then lists the neighbouring bricks that the new values can
+// still improve, shaders/distance_finalize.comp turns the new list's length into the next indirect
+// dispatch. The host records batches of passes and reads the list length once per batch. The update
+// is monotone and every value is the length of a real path, so when no brick is listed the field is
+// the unique fixed point, the shortest-path field: Dijkstra's, whatever order the device ran the
+// updates in. Several bones share the passes (a group), as many as the storage-buffer range allows
+// (at most 64); the work follows the fronts, about 1.2 brick visits per brick and bone on a body.
 //
 // Errors: aiw::Error(Internal) for inconsistent inputs (as the CPU twin), Error(Usage) for a
-// neighbourhood other than 6/26, Error(Bind) when a distance would overflow 32 bits (the GPU checks
-// each voxel's best candidate; the CPU checks every relaxed edge, so for fields within a step of
-// 2^32 units the two may disagree on whether to throw), Error(Device) when the graph does not fit
-// the device (one bone's field over the storage-buffer range or the heap) or Vulkan fails.
+// neighbourhood other than 6/26, Error(Bind) when a distance would overflow (the GPU keeps
+// 0xFFFFFFFE as its "not reached yet" mark, so it refuses any candidate >= 2^32 - 2 among each
+// voxel's best ones; the CPU refuses any relaxed edge >= 2^32 - 1: for fields within a step of
+// 2^32 units, about a million voxel widths, the two may disagree on whether to throw),
+// Error(Device) when the graph does not fit the device (one bone's field over the storage-buffer
+// range, or the heap) or Vulkan fails.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -26,6 +32,13 @@
 #include "gpu/vk_context.hpp"
 
 namespace aiw {
+
+// Tuning knobs; the defaults are what the measurements chose. Tests use them to force rare paths.
+struct GpuDistanceOptions {
+  uint32_t bones_per_group = 0;   // bones solved in the same passes; 0: as many as fit (at most 64)
+  uint32_t local_iterations = 8;  // rounds (a forward and a backward sweep) per brick visit, 1..16
+  uint32_t max_groups_x = 0;      // workgroups per row of a 2D indirect dispatch; 0: the device limit
+};
 
 struct GpuDistanceStats {
   uint32_t bones = 0;
@@ -46,7 +59,8 @@ struct GpuDistanceStats {
 std::vector<std::vector<uint32_t>> anatomic_distance_gpu(
     VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
     const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
-    const std::vector<std::vector<uint32_t>>& sources_per_bone, GpuDistanceStats* stats = nullptr);
+    const std::vector<std::vector<uint32_t>>& sources_per_bone, GpuDistanceStats* stats = nullptr,
+    const GpuDistanceOptions& options = {});
 
 // The same solve, returning only the distances at `sample_voxels` (a compact voxel per skin vertex, or
 // -1): row-major vertices x bones, result[v * bones + b]; kUnreached where unreached or sample < 0.
@@ -54,6 +68,6 @@ std::vector<uint32_t> anatomic_distance_gpu_sampled(
     VulkanContext& ctx, const TraversalGraph& graph, int neighbors,
     const std::vector<std::vector<std::array<uint32_t, 3>>>& class_costs_per_bone,
     const std::vector<std::vector<uint32_t>>& sources_per_bone, const std::vector<int32_t>& sample_voxels,
-    GpuDistanceStats* stats = nullptr);
+    GpuDistanceStats* stats = nullptr, const GpuDistanceOptions& options = {});
 
 }  // namespace aiw

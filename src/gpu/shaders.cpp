@@ -5,6 +5,7 @@
 
 #include "shaders/distance_finalize.h"
 #include "shaders/distance_init.h"
+#include "shaders/distance_mark.h"
 #include "shaders/distance_relax.h"
 #include "shaders/distance_sample.h"
 #include "shaders/distance_seed.h"
@@ -17,6 +18,7 @@ namespace aiw::shaders {
 AIW_SHADER(distance_relax)
 AIW_SHADER(distance_finalize)
 AIW_SHADER(distance_init)
+AIW_SHADER(distance_mark)
 AIW_SHADER(distance_seed)
 AIW_SHADER(distance_sample)
 AIW_SHADER(test_iota)

@@ -4,7 +4,8 @@
 
 namespace aiw::shaders {
 
-ShaderCode distance_relax();     // shaders/distance_relax.comp: one brick-relaxation pass of Eq. 1
+ShaderCode distance_relax();     // shaders/distance_relax.comp: a pass of the brick relaxation of Eq. 1
+ShaderCode distance_mark();      // shaders/distance_mark.comp: the bricks the next pass visits
 ShaderCode distance_finalize();  // shaders/distance_finalize.comp: next pass's indirect arguments
 ShaderCode distance_init();      // shaders/distance_init.comp: fields to FAR / NOWHERE
 ShaderCode distance_seed();      // shaders/distance_seed.comp: sources to 0

@@ -75,7 +75,12 @@ Buffer::Buffer(VulkanContext& ctx, uint64_t bytes, MemoryUse use, const std::str
       out_of_memory("the allocation failed with " + vk_result_name(r));
     AIW_VK_CHECK(r);
     AIW_VK_CHECK(vkBindBufferMemory(dev, buffer_, memory_, 0));
-    if (use == MemoryUse::HostVisible) AIW_VK_CHECK(vkMapMemory(dev, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    const bool mappable = (mp.memoryTypes[type].propertyFlags & host) == host;
+    if (use == MemoryUse::HostVisible || (mappable && !ctx.force_staging()))
+      AIW_VK_CHECK(vkMapMemory(dev, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    // Reading uncached device memory from the host (a discrete GPU's BAR) is slow: stage those reads.
+    cached_ = (mp.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_CACHED_BIT) != 0;
   } catch (...) {
     release();
     throw;
@@ -86,7 +91,7 @@ Buffer::~Buffer() { release(); }
 
 Buffer::Buffer(Buffer&& o) noexcept
     : ctx_(o.ctx_), buffer_(o.buffer_), memory_(o.memory_), size_(o.size_), use_(o.use_), mapped_(o.mapped_),
-      name_(std::move(o.name_)) {
+      cached_(o.cached_), name_(std::move(o.name_)) {
   o.buffer_ = VK_NULL_HANDLE;
   o.memory_ = VK_NULL_HANDLE;
   o.mapped_ = nullptr;
@@ -102,6 +107,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     size_ = std::exchange(o.size_, 0);
     use_ = o.use_;
     mapped_ = std::exchange(o.mapped_, nullptr);
+    cached_ = o.cached_;
     name_ = std::move(o.name_);
   }
   return *this;
@@ -142,7 +148,7 @@ void Buffer::upload(const void* data, uint64_t bytes, uint64_t offset) {
 void Buffer::download(void* data, uint64_t bytes, uint64_t offset) const {
   check_range(bytes, offset, "download");
   if (bytes == 0) return;
-  if (mapped_) {
+  if (mapped_ && (cached_ || use_ == MemoryUse::HostVisible)) {
     std::memcpy(data, static_cast<const char*>(mapped_) + offset, bytes);
     return;
   }

@@ -1,7 +1,9 @@
 // Buffer: a move-only Vulkan buffer with its own memory (no shared ownership).
 //
 // MemoryUse::DeviceLocal buffers live in device-local memory and are filled and read through a
-// temporary host-visible staging buffer and a copy on the queue (upload/download wait for it).
+// temporary host-visible staging buffer and a copy on the queue (upload/download wait for it);
+// where that memory is also host-visible and coherent (lavapipe, integrated GPUs, resizable BAR)
+// it is mapped instead and copied directly (unless ContextOptions::force_staging).
 // MemoryUse::HostVisible buffers are mapped for their lifetime (coherent, cached when available):
 // for small control data and read-back. Every buffer can be a storage buffer, an indirect-dispatch
 // argument buffer and a copy source/target.
@@ -36,7 +38,7 @@ class Buffer {
   uint64_t size() const { return size_; }
   MemoryUse use() const { return use_; }
   const std::string& name() const { return name_; }
-  void* mapped() const { return mapped_; }  // HostVisible only, else nullptr
+  void* mapped() const { return use_ == MemoryUse::HostVisible ? mapped_ : nullptr; }  // HostVisible only
 
   // Copies `bytes` from host memory into the buffer at `offset` (waits for the copy to finish).
   void upload(const void* data, uint64_t bytes, uint64_t offset = 0);
@@ -60,7 +62,8 @@ class Buffer {
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   uint64_t size_ = 0;
   MemoryUse use_ = MemoryUse::DeviceLocal;
-  void* mapped_ = nullptr;
+  void* mapped_ = nullptr;  // also set for device-local memory that the host can map
+  bool cached_ = false;     // the memory is host-cached (cheap to read from the host)
   std::string name_;
 
   void release() noexcept;

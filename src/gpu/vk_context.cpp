@@ -118,7 +118,7 @@ std::string DeviceInfo::summary() const {
   return s.str();
 }
 
-VulkanContext::VulkanContext(const ContextOptions& options) {
+VulkanContext::VulkanContext(const ContextOptions& options) : force_staging_(options.force_staging) {
   try {
     const bool validation = options.validation;
     std::vector<const char*> layers, extensions;
@@ -324,10 +324,15 @@ void VulkanContext::clear_validation_messages() {
   messages_.clear();
 }
 
-const ComputePipeline& VulkanContext::pipeline(const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes) {
-  auto it = pipelines_.find(code.name);
+const ComputePipeline& VulkanContext::pipeline(const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes,
+                                               const std::vector<uint32_t>& specialization) {
+  std::string key(code.name);
+  for (uint32_t v : specialization) key.append("/").append(std::to_string(v));
+  auto it = pipelines_.find(key);
   if (it == pipelines_.end())
-    it = pipelines_.emplace(code.name, std::make_unique<ComputePipeline>(*this, code, bindings, push_constant_bytes)).first;
+    it = pipelines_
+             .emplace(key, std::make_unique<ComputePipeline>(*this, code, bindings, push_constant_bytes, specialization))
+             .first;
   const ComputePipeline& p = *it->second;
   if (p.binding_count() != bindings || p.push_constant_bytes() != push_constant_bytes)
     fail(ErrorKind::Internal, std::string("pipeline ") + code.name + " requested with a different layout");

@@ -38,6 +38,7 @@ struct ShaderCode {
 struct ContextOptions {
   bool validation = false;  // Khronos validation layer + messenger; messages are counted (see below)
   std::string device_name;  // substring of the device name; empty: $AIW_VK_DEVICE, or the best device
+  bool force_staging = false;  // copy through staging buffers even where device memory is host-visible (tests)
 };
 
 struct MemoryHeapInfo {
@@ -83,6 +84,7 @@ class VulkanContext {
   uint32_t queue_family() const { return queue_family_; }
   VkCommandPool command_pool() const { return command_pool_; }
   const DeviceInfo& info() const { return info_; }
+  bool force_staging() const { return force_staging_; }
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
 
   // Validation messages of severity warning or error since creation (or the last clear).
@@ -91,8 +93,10 @@ class VulkanContext {
   std::vector<std::string> validation_messages() const;  // the first 100, "warning: ..." / "error: ..."
   void clear_validation_messages();
 
-  // The compute pipeline of `code`, built on first use and cached by code.name.
-  const ComputePipeline& pipeline(const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes);
+  // The compute pipeline of `code` with these specialization constants (constant_id i = value i),
+  // built on first use and cached by code.name and the constants.
+  const ComputePipeline& pipeline(const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes,
+                                  const std::vector<uint32_t>& specialization = {});
 
   // Records one command buffer with `record`, submits it and waits for it.
   void run_once(const std::function<void(VkCommandBuffer)>& record);
@@ -110,6 +114,7 @@ class VulkanContext {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;
+  bool force_staging_ = false;
   std::map<std::string, std::unique_ptr<ComputePipeline>> pipelines_;
 
   mutable std::mutex message_mutex_;

@@ -30,7 +30,8 @@ void spirv_local_size(const uint32_t* words, size_t bytes, uint32_t out[3]) {
   fail(ErrorKind::Internal, "embedded shader declares no literal workgroup size (local_size_x/y/z)");
 }
 
-ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uint32_t bindings, uint32_t push_bytes)
+ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uint32_t bindings, uint32_t push_bytes,
+                                 const std::vector<uint32_t>& specialization)
     : ctx_(ctx), name_(code.name), bindings_(bindings), push_bytes_(push_bytes) {
   spirv_local_size(code.words, code.bytes, local_size_);
   const DeviceInfo& info = ctx.info();
@@ -66,6 +67,10 @@ ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uin
     pli.pushConstantRangeCount = push_bytes ? 1 : 0;
     pli.pPushConstantRanges = &range;
     AIW_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < specialization.size(); ++i) entries.push_back({i, i * 4, 4});
+    const VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), specialization.size() * 4,
+                                    specialization.data()};
     VkComputePipelineCreateInfo cpi{};
     cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     cpi.stage = {};
@@ -73,6 +78,7 @@ ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uin
     cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     cpi.stage.module = module_;
     cpi.stage.pName = "main";
+    if (!specialization.empty()) cpi.stage.pSpecializationInfo = &spec;
     cpi.layout = layout_;
     AIW_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &cpi, nullptr, &pipeline_));
   } catch (...) {
@@ -242,6 +248,17 @@ void CommandRecorder::fill(const Buffer& b, uint32_t value, uint64_t offset, uin
   if (offset % 4 || n % 4 || offset + n > b.size())
     fail(ErrorKind::Internal, "fill outside or misaligned in the buffer '" + b.name() + "'");
   vkCmdFillBuffer(cb_, b.handle(), offset, n, value);
+}
+
+void CommandRecorder::copy(const Buffer& src, const Buffer& dst, uint64_t bytes, uint64_t src_offset,
+                           uint64_t dst_offset) {
+  if (src_offset + bytes > src.size() || dst_offset + bytes > dst.size())
+    fail(ErrorKind::Internal, "copy outside the buffer '" + src.name() + "' or '" + dst.name() + "'");
+  if (&src == &dst && src_offset < dst_offset + bytes && dst_offset < src_offset + bytes)
+    fail(ErrorKind::Internal, "overlapping copy within the buffer '" + src.name() + "'");
+  if (bytes == 0) return;
+  const VkBufferCopy region{src_offset, dst_offset, bytes};
+  vkCmdCopyBuffer(cb_, src.handle(), dst.handle(), 1, &region);
 }
 
 void CommandRecorder::barrier() {

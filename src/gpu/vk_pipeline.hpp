@@ -29,7 +29,9 @@ namespace aiw {
 
 class ComputePipeline {
  public:
-  ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes);
+  // `specialization`[i] is the value of the shader's uint specialization constant with constant_id i.
+  ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes,
+                  const std::vector<uint32_t>& specialization = {});
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
@@ -93,6 +95,8 @@ class CommandRecorder {
   }
   // Fills `bytes` (0: to the end) of `b` from `offset` with the 32-bit `value`.
   void fill(const Buffer& b, uint32_t value, uint64_t offset = 0, uint64_t bytes = 0);
+  // Copies `bytes` from src at src_offset to dst at dst_offset (regions must not overlap).
+  void copy(const Buffer& src, const Buffer& dst, uint64_t bytes, uint64_t src_offset = 0, uint64_t dst_offset = 0);
   void barrier();
   void timestamp();
 
