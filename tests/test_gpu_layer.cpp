@@ -109,3 +109,21 @@ TEST_CASE("gpu layer: too large a buffer or binding is refused with the sizes in
   CHECK_THROWS_AS([] { AIW_VK_CHECK(VK_ERROR_DEVICE_LOST); }(), VulkanError);
   test::check_validation_clean(*ctx);
 }
+
+TEST_CASE("vulkan layer: the context counts the device memory its buffers hold, and the peak", "[gpu]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  const uint64_t before = ctx->allocated_bytes();
+  ctx->reset_peak_allocated();
+  {
+    Buffer a(*ctx, 1 << 20, MemoryUse::DeviceLocal, "test a");
+    Buffer b(*ctx, 3 << 20, MemoryUse::HostVisible, "test b");
+    CHECK(ctx->allocated_bytes() >= before + (4u << 20));
+    Buffer moved = std::move(a);  // moving does not count twice
+    CHECK(ctx->allocated_bytes() >= before + (4u << 20));
+    CHECK(ctx->allocated_bytes() < before + (5u << 20));
+  }
+  CHECK(ctx->allocated_bytes() == before);
+  CHECK(ctx->peak_allocated_bytes() >= before + (4u << 20));
+  test::check_validation_clean(*ctx);
+}

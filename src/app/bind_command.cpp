@@ -113,7 +113,11 @@ int run_bind(const BindCommand& cmd) {
   BindResult result = bind(doc, cmd.anatomy.empty() ? nullptr : &anatomy, opt, progress);
   if (gpu) {
     const DeviceInfo& info = gpu->info();
-    result.report["device"] = {{"path", "gpu"}, {"name", info.name}, {"type", info.type}, {"driver", info.driver}};
+    result.report["device"] = {{"path", "gpu"},
+                               {"name", info.name},
+                               {"type", info.type},
+                               {"driver", info.driver},
+                               {"peak_memory_bytes", gpu->peak_allocated_bytes()}};
   } else {
     result.report["device"] = {{"path", "cpu"}};
   }

@@ -74,6 +74,8 @@ Buffer::Buffer(VulkanContext& ctx, uint64_t bytes, MemoryUse use, const std::str
     if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
       out_of_memory("the allocation failed with " + vk_result_name(r));
     AIW_VK_CHECK(r);
+    allocated_ = req.size;
+    ctx.track_allocation(int64_t(allocated_));
     AIW_VK_CHECK(vkBindBufferMemory(dev, buffer_, memory_, 0));
     const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     const bool mappable = (mp.memoryTypes[type].propertyFlags & host) == host;
@@ -91,7 +93,8 @@ Buffer::~Buffer() { release(); }
 
 Buffer::Buffer(Buffer&& o) noexcept
     : ctx_(o.ctx_), buffer_(o.buffer_), memory_(o.memory_), size_(o.size_), use_(o.use_), mapped_(o.mapped_),
-      cached_(o.cached_), name_(std::move(o.name_)) {
+      cached_(o.cached_), allocated_(o.allocated_), name_(std::move(o.name_)) {
+  o.allocated_ = 0;
   o.buffer_ = VK_NULL_HANDLE;
   o.memory_ = VK_NULL_HANDLE;
   o.mapped_ = nullptr;
@@ -108,6 +111,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     use_ = o.use_;
     mapped_ = std::exchange(o.mapped_, nullptr);
     cached_ = o.cached_;
+    allocated_ = std::exchange(o.allocated_, 0);
     name_ = std::move(o.name_);
   }
   return *this;
@@ -119,6 +123,8 @@ void Buffer::release() noexcept {
   if (mapped_) vkUnmapMemory(dev, memory_);
   if (buffer_) vkDestroyBuffer(dev, buffer_, nullptr);
   if (memory_) vkFreeMemory(dev, memory_, nullptr);
+  if (allocated_) ctx_->track_allocation(-int64_t(allocated_));
+  allocated_ = 0;
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;

@@ -64,6 +64,7 @@ class Buffer {
   MemoryUse use_ = MemoryUse::DeviceLocal;
   void* mapped_ = nullptr;  // also set for device-local memory that the host can map
   bool cached_ = false;     // the memory is host-cached (cheap to read from the host)
+  uint64_t allocated_ = 0;  // bytes of device memory this buffer holds (counted by the context)
   std::string name_;
 
   void release() noexcept;

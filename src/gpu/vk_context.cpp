@@ -390,4 +390,11 @@ bool vulkan_available(std::string* reason) {
   return answer.first;
 }
 
+void VulkanContext::track_allocation(int64_t delta) {
+  const uint64_t now = allocated_.fetch_add(uint64_t(delta)) + uint64_t(delta);
+  uint64_t peak = peak_allocated_.load();
+  while (now > peak && !peak_allocated_.compare_exchange_weak(peak, now)) {
+  }
+}
+
 }  // namespace aiw

@@ -22,6 +22,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <atomic>
 #include <vector>
 
 namespace aiw {
@@ -98,6 +99,12 @@ class VulkanContext {
   const ComputePipeline& pipeline(const ShaderCode& code, uint32_t bindings, uint32_t push_constant_bytes,
                                   const std::vector<uint32_t>& specialization = {});
 
+  // Device memory held by Buffers: every allocation and free is counted; peak since creation or reset.
+  void track_allocation(int64_t delta_bytes);
+  uint64_t allocated_bytes() const { return allocated_.load(); }
+  uint64_t peak_allocated_bytes() const { return peak_allocated_.load(); }
+  void reset_peak_allocated() { peak_allocated_.store(allocated_.load()); }
+
   // Records one command buffer with `record`, submits it and waits for it.
   void run_once(const std::function<void(VkCommandBuffer)>& record);
 
@@ -117,6 +124,7 @@ class VulkanContext {
   bool force_staging_ = false;
   std::map<std::string, std::unique_ptr<ComputePipeline>> pipelines_;
 
+  std::atomic<uint64_t> allocated_{0}, peak_allocated_{0};
   mutable std::mutex message_mutex_;
   uint32_t warnings_ = 0, errors_ = 0;
   std::vector<std::string> messages_;
