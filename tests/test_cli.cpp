@@ -204,3 +204,15 @@ TEST_CASE("cli: --verify needs the Vulkan path", "[cli]") {
   CHECK(r.code == 2);
   CHECK(r.output.find("--verify") != std::string::npos);
 }
+
+TEST_CASE("cli: a grid too large for the device fails at once, naming what it needs and what fits", "[cli][gpu]") {
+  if (!aiw::test::gpu_test_context()) return;
+  const fs::path out = scratch("too-large") / "big.glb";
+  const Run r = run("bind " + model("khronos-CesiumMan/CesiumMan.glb") + " -o " + out.string() +
+                    " --resolution 2048 --device gpu -q");
+  INFO(r.output);
+  CHECK(r.code == 6);
+  CHECK(r.output.find("MiB") != std::string::npos);
+  CHECK(r.output.find("largest resolution that fits is") != std::string::npos);
+  CHECK(!fs::exists(out));
+}
