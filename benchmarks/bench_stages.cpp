@@ -1,7 +1,8 @@
 // aiw_bench: times every stage of a bind (median of several runs, after one warm-up run) for a set of
 // models and resolutions, on the CPU reference path and/or the Vulkan device, and prints a markdown
-// table (and JSON with --json FILE). With both paths it adds the GPU/CPU ratio of the distance stage
-// and of the whole bind.
+// table (and JSON with --json FILE: {"rows": [...], "slopes": [...]}). With both paths it adds the
+// GPU/CPU ratio of the distance stage and of the whole bind; with several resolutions, the log-log
+// slope of time against resolution per stage (voxel count grows as resolution^3).
 //
 // usage: aiw_bench [--runs N] [--resolutions 128,256,384] [--device cpu|gpu|both] [--threads T]
 //                  [--json FILE] MODEL.glb...
@@ -11,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -167,6 +170,35 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "aiw_bench: %s\n", e.what());
     return e.exit_code();
   }
-  if (!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";
+  // Scaling: least-squares slope of log(time) against log(resolution), per model, path and stage. A
+  // stage whose cost follows the voxel count has a slope near 3; voxels x path length would be near 4.
+  nlohmann::json out = nlohmann::json::object();
+  if (resolutions.size() >= 2) {
+    std::printf("\nlog-log slope of time against resolution (%d to %d):\n\n| model | path | distance | voxelize skin | bind total |\n|---|---|---|---|---|\n",
+                resolutions.front(), resolutions.back());
+    nlohmann::json slopes = nlohmann::json::array();
+    std::map<std::pair<std::string, std::string>, std::vector<const nlohmann::json*>> series;
+    for (const auto& row : all) series[{row["model"].get<std::string>(), row["path"].get<std::string>()}].push_back(&row);
+    for (const auto& [key, rows] : series) {
+      auto slope = [&](const std::function<double(const nlohmann::json&)>& t) {
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        const double n = double(rows.size());
+        for (const auto* r : rows) {
+          const double x = std::log((*r)["resolution"].get<double>()), y = std::log(std::max(1e-6, t(*r)));
+          sx += x, sy += y, sxx += x * x, sxy += x * y;
+        }
+        return (n * sxy - sx * sy) / std::max(1e-12, n * sxx - sx * sx);
+      };
+      const double d = slope([](const nlohmann::json& r) { return r["stages"]["anatomic distance"]["median_s"].get<double>(); });
+      const double v = slope([](const nlohmann::json& r) { return r["stages"]["voxelize skin"]["median_s"].get<double>(); });
+      const double b = slope([](const nlohmann::json& r) { return r["bind_total_median_s"].get<double>(); });
+      std::printf("| %s | %s | %.2f | %.2f | %.2f |\n", key.first.c_str(), key.second.c_str(), d, v, b);
+      slopes.push_back({{"model", key.first}, {"path", key.second}, {"anatomic_distance", d}, {"voxelize_skin", v},
+                        {"bind_total", b}});
+    }
+    out["slopes"] = slopes;
+  }
+  out["rows"] = all;
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
   return 0;
 }
