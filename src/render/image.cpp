@@ -1,5 +1,7 @@
 #include "render/image.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <stb_image_write.h>
 
 #include <algorithm>
@@ -63,19 +65,14 @@ void write_png(const Image& img, const std::string& path) {
   std::vector<uint8_t> rgb(size_t(img.width) * img.height * 3);
   for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = img.rgba[4 * i + c];
-  // Write next to the target and rename, so a failure never leaves a partial PNG.
-  const std::string tmp = path + ".tmp";
-  if (!stbi_write_png(tmp.c_str(), img.width, img.height, 3, rgb.data(), img.width * 3)) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    fail(ErrorKind::Output, "cannot write the picture " + path + " (is its folder there and writable?)");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    fail(ErrorKind::Output, "cannot write the picture " + path + ": " + ec.message());
-  }
+  // Encode in memory, then write atomically: a failure never leaves a partial PNG.
+  std::string bytes;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+  };
+  if (!stbi_write_png_to_func(append, &bytes, img.width, img.height, 3, rgb.data(), img.width * 3))
+    fail(ErrorKind::Output, "cannot encode the picture " + path);
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace aiw
