@@ -20,7 +20,7 @@ find_package(Threads REQUIRED)
 
 # tinygltf (Debian's libtinygltf-dev ships only the header) and its stb dependencies.
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
-find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/cpu/*.cpp
