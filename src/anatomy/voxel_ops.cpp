@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "anatomy/parallel.hpp"
+#include "core/parallel.hpp"
 
 namespace aiw {
 namespace {
@@ -47,7 +47,7 @@ void edt_axis(const VoxelBlock& b, std::vector<float>& g, int axis, int threads)
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
   const size_t lines = size_t(b.dims[a1]) * size_t(b.dims[a2]);
   const size_t stride = axis == 0 ? 1 : axis == 1 ? size_t(b.dims.x) : size_t(b.dims.x) * size_t(b.dims.y);
-  anatomy_parallel_for(
+  parallel_for(
       lines, threads,
       [&](size_t line) {
         thread_local std::vector<float> in, out, z;
@@ -142,7 +142,7 @@ void gaussian_blur(const VoxelBlock& b, std::vector<float>& field, double sigma,
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     const size_t lines = size_t(b.dims[a1]) * size_t(b.dims[a2]);
     const size_t stride = axis == 0 ? 1 : axis == 1 ? size_t(b.dims.x) : size_t(b.dims.x) * size_t(b.dims.y);
-    anatomy_parallel_for(
+    parallel_for(
         lines, threads,
         [&](size_t line) {
           thread_local std::vector<float> in;

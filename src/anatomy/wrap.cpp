@@ -8,7 +8,7 @@
 #include "anatomy/decimate.hpp"
 #include "anatomy/isosurface.hpp"
 #include "anatomy/mesh_ops.hpp"
-#include "anatomy/parallel.hpp"
+#include "core/parallel.hpp"
 #include "core/error.hpp"
 #include "cpu/voxelize.hpp"
 
@@ -54,7 +54,7 @@ SolidGrid solid_of_meshes(const std::vector<TriMesh>& meshes, double voxel, doub
   for (size_t i = 0; i < meshes.size(); ++i)
     if (!meshes[i].triangles.empty()) order.push_back(i);
   std::mutex merge;
-  anatomy_parallel_for(order.size(), threads, [&](size_t k) {
+  parallel_for(order.size(), threads, [&](size_t k) {
     const TriMesh& m = meshes[order[k]];
     const glm::ivec3 first = glm::max(glm::ivec3(glm::floor((m.bbox_min() - s.grid.origin) / voxel)) - 2, glm::ivec3(0));
     const glm::ivec3 last = glm::min(glm::ivec3(glm::floor((m.bbox_max() - s.grid.origin) / voxel)) + 2, s.grid.dims - 1);
@@ -85,7 +85,7 @@ TriMesh surface_of_solid(const SolidGrid& s, double offset, double smoothing, do
   VoxelBlock coarse;
   coarse.dims = glm::ivec3(glm::floor(span / step)) + 1;
   std::vector<float> samples(coarse.count());
-  anatomy_parallel_for(size_t(coarse.dims.z), threads, [&](size_t z) {
+  parallel_for(size_t(coarse.dims.z), threads, [&](size_t z) {
     for (int y = 0; y < coarse.dims.y; ++y)
       for (int x = 0; x < coarse.dims.x; ++x) {
         const glm::dvec3 p = glm::dvec3(x, y, double(z)) * step / h;  // in fine voxel coordinates

@@ -2,36 +2,13 @@
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
-#include <thread>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "gpu/gpu_distance.hpp"
 
 namespace aiw {
 namespace {
-
-// Runs fn(i) for i in [0, n) on `threads` workers; rethrows the first exception.
-template <class Fn>
-void parallel_for(size_t n, int threads, Fn fn) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t)
-    pool.emplace_back([&] {
-      for (size_t i; (i = next++) < n;) {
-        try {
-          fn(i);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
 
 DistanceProblem problem(const SolveInput& in, size_t bone) {
   DistanceProblem p;
@@ -54,7 +31,7 @@ SolveOutput solve_distances_cpu(const SolveInput& in, Progress& progress) {
   out.sampled.assign(nv * nb, kUnreached);
   out.reached.assign(nb, 0);
   std::atomic<size_t> finished{0};
-  parallel_for(nb, in.threads, [&](size_t b) {
+  parallel_for(nb, std::max(1, in.threads), [&](size_t b) {
     const std::vector<uint32_t> d = anatomic_distance_dijkstra(problem(in, b));
     out.reached[b] = int64_t(count_reached(d));
     for (size_t v = 0; v < nv; ++v)

@@ -1,5 +1,6 @@
-// A minimal parallel for over [0, n) for the anatomy tools: `threads` workers (0: one per hardware
-// thread) take chunks of indices; the first exception thrown by a worker is rethrown.
+// parallel_for over [0, n): `threads` workers (0: one per hardware thread) take chunks of indices;
+// the first exception thrown by a worker stops the others and is rethrown. Used by the CPU distance
+// stage (bones in parallel) and the anatomy tools.
 #pragma once
 #include <algorithm>
 #include <atomic>
@@ -12,7 +13,7 @@
 namespace aiw {
 
 template <class F>
-void anatomy_parallel_for(size_t n, int threads, F&& f, size_t chunk = 1) {
+void parallel_for(size_t n, int threads, F&& f, size_t chunk = 1) {
   const size_t workers = std::min<size_t>(n, threads > 0 ? size_t(threads) : std::max(1u, std::thread::hardware_concurrency()));
   if (workers <= 1) {
     for (size_t i = 0; i < n; ++i) f(i);
