@@ -26,15 +26,8 @@ void write_box(const fs::path& path, glm::dvec3 lo, glm::dvec3 hi) {
   f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
 }
 
-struct Run {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Run run(const std::string& args) {
-  const auto r = aiw::test::run_command(std::string(AIW_EXE) + " " + args);
-  return {r.exit_code, r.output};
-}
+// The aiw executable, its exit code in .exit_code and its stdout+stderr in .output.
+aiw::test::CommandResult run(const std::string& args) { return aiw::test::run_aiw(args); }
 
 fs::path make_anatomy(const std::string& name, double beta, glm::dvec3 upper_lo, glm::dvec3 upper_hi) {
   const fs::path dir = fs::temp_directory_path() / ("aiw-aiw-test-" + std::to_string(::getpid())) / name;
@@ -72,13 +65,13 @@ TEST_CASE("aiw bind: bone meshes are the sources and a muscle's beta pushes a bo
   const fs::path hard = make_anatomy("beta3", 3.0, {-0.3, -0.3, 0.8}, {0.3, 0.3, 4.0});
   const std::string out0 = (plain / "out.glb").string(), out3 = (hard / "out.glb").string();
   const std::string rep = (hard / "report.json").string();
-  Run r = run("bind " + kSkin + " -o " + out0 + " --resolution 64 -q --anatomy " + (plain / "anatomy.json").string());
+  aiw::test::CommandResult r = run("bind " + kSkin + " -o " + out0 + " --resolution 64 -q --anatomy " + (plain / "anatomy.json").string());
   INFO(r.output);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.exit_code == 0);
   r = run("bind " + kSkin + " -o " + out3 + " --resolution 64 -q --anatomy " + (hard / "anatomy.json").string() +
           " --report " + rep);
   INFO(r.output);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.exit_code == 0);
   std::ifstream rf(rep);
   const nlohmann::json report = nlohmann::json::parse(rf);
   CHECK(report["mode"] == "AIW");
@@ -98,8 +91,8 @@ TEST_CASE("aiw bind: bone meshes are the sources and a muscle's beta pushes a bo
 TEST_CASE("aiw bind: a bone mesh outside the skin is an error naming the bone", "[aiw]") {
   const fs::path dir = make_anatomy("outside", 1.0, {-0.3, -0.3, 8.0}, {0.3, 0.3, 9.0});
   const std::string out = (dir / "out.glb").string();
-  const Run r = run("bind " + kSkin + " -o " + out + " --resolution 64 -q --anatomy " + (dir / "anatomy.json").string());
-  CHECK(r.code == 3);
+  const aiw::test::CommandResult r = run("bind " + kSkin + " -o " + out + " --resolution 64 -q --anatomy " + (dir / "anatomy.json").string());
+  CHECK(r.exit_code == 3);
   CHECK(r.output.find("'Upper'") != std::string::npos);
   CHECK(r.output.find("outside the skin") != std::string::npos);
   CHECK(!fs::exists(out));
@@ -108,8 +101,8 @@ TEST_CASE("aiw bind: a bone mesh outside the skin is an error naming the bone", 
 TEST_CASE("aiw bind: a bone mesh inside the skin's box but in no voxel of it is refused", "[aiw]") {
   // a thin box outside the cylinder's surface but inside its bounding box corner
   const fs::path dir = make_anatomy("corner", 1.0, {0.85, 0.85, 1.0}, {1.0, 1.0, 2.0});
-  const Run r = run("bind " + kSkin + " -o " + (dir / "out.glb").string() + " --resolution 64 -q --anatomy " +
+  const aiw::test::CommandResult r = run("bind " + kSkin + " -o " + (dir / "out.glb").string() + " --resolution 64 -q --anatomy " +
                     (dir / "anatomy.json").string());
-  CHECK(r.code == 3);
+  CHECK(r.exit_code == 3);
   CHECK(r.output.find("'Upper'") != std::string::npos);
 }

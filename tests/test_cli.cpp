@@ -19,15 +19,8 @@ using namespace aiw;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Run run(const std::string& args) {
-  const auto r = aiw::test::run_command(std::string(AIW_EXE) + " " + args);
-  return {r.exit_code, r.output};
-}
+// The aiw executable, its exit code in .exit_code and its stdout+stderr in .output.
+aiw::test::CommandResult run(const std::string& args) { return aiw::test::run_aiw(args); }
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("aiw-cli-test-" + std::to_string(::getpid())) / name;
@@ -77,9 +70,9 @@ TEST_CASE("cli: aiw bind with default settings binds every bundled model", "[cli
     const std::string stem = fs::path(m).stem().string();
     const std::string out = (dir / (stem + ".glb")).string();
     const std::string report = (dir / (stem + ".json")).string();
-    const Run r = run("bind " + model(m) + " -o " + out + " --report " + report);
+    const aiw::test::CommandResult r = run("bind " + model(m) + " -o " + out + " --report " + report);
     INFO(m << "\n" << r.output);
-    REQUIRE(r.code == 0);
+    REQUIRE(r.exit_code == 0);
     const GltfDocument in = load_gltf(model(m));
     const GltfDocument doc = load_gltf(out);
     REQUIRE(doc.primitives.size() == in.primitives.size());
@@ -107,10 +100,10 @@ TEST_CASE("cli: aiw bind with default settings binds every bundled model", "[cli
 TEST_CASE("cli: eight influences go to JOINTS_1/WEIGHTS_1, six neighbours work", "[cli]") {
   const fs::path dir = scratch("k8");
   const std::string out = (dir / "fig.glb").string();
-  const Run r = run("bind " + model("khronos-RiggedFigure/RiggedFigure.glb") + " -o " + out +
+  const aiw::test::CommandResult r = run("bind " + model("khronos-RiggedFigure/RiggedFigure.glb") + " -o " + out +
                     " --resolution 64 --max-influences 8 --prune 0 --neighbors 6 -q");
   INFO(r.output);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.exit_code == 0);
   const GltfDocument doc = load_gltf(out);
   check_weights(doc, 8);
   const auto& attrs = doc.model.meshes[doc.primitives[0].mesh].primitives[doc.primitives[0].primitive].attributes;
@@ -122,17 +115,17 @@ TEST_CASE("cli: eight influences go to JOINTS_1/WEIGHTS_1, six neighbours work",
 TEST_CASE("cli: a bind against the artist's weights scores close to them", "[cli]") {
   const fs::path dir = scratch("compare");
   const std::string out = (dir / "simple.glb").string();
-  REQUIRE(run("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out + " --resolution 64 -q").code == 0);
+  REQUIRE(run("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out + " --resolution 64 -q").exit_code == 0);
   const std::string json = (dir / "score.json").string();
-  const Run r = run("compare " + model("khronos-RiggedSimple/RiggedSimple.glb") + " " + out + " --json " + json);
+  const aiw::test::CommandResult r = run("compare " + model("khronos-RiggedSimple/RiggedSimple.glb") + " " + out + " --json " + json);
   INFO(r.output);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.exit_code == 0);
   std::ifstream jf(json);
   const nlohmann::json j = nlohmann::json::parse(jf);
   CHECK(j["deformation_rms"].get<double>() < 0.01);  // random weights score about 0.14
   CHECK(j["dominant_agreement"].get<double>() > 0.8);
   // a file against itself is a perfect match
-  const Run self = run("compare " + out + " " + out);
+  const aiw::test::CommandResult self = run("compare " + out + " " + out);
   CHECK(self.output.find("deformation RMS     0.00000") != std::string::npos);
 }
 
@@ -143,30 +136,30 @@ TEST_CASE("cli: bad input exits non-zero with a clear message and writes nothing
   { std::ofstream(out) << "keep me"; }
 
   SECTION("a missing input file is a usage error") {
-    const Run r = run("bind " + (dir / "nope.glb").string() + " -o " + out);
-    CHECK(r.code == 2);
+    const aiw::test::CommandResult r = run("bind " + (dir / "nope.glb").string() + " -o " + out);
+    CHECK(r.exit_code == 2);
   }
   SECTION("a truncated .glb is an input error naming the file") {
     const std::string cut = (dir / "cut.glb").string();
     std::ifstream src(model("khronos-CesiumMan/CesiumMan.glb"), std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(src)), {});
     std::ofstream(cut, std::ios::binary) << bytes.substr(0, 1000);
-    const Run r = run("bind " + cut + " -o " + out);
-    CHECK(r.code == 3);
+    const aiw::test::CommandResult r = run("bind " + cut + " -o " + out);
+    CHECK(r.exit_code == 3);
     CHECK(r.output.find("cut.glb") != std::string::npos);
   }
   SECTION("an output folder that does not exist is an output error") {
-    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "no/such/out.glb").string());
-    CHECK(r.code == 5);
+    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "no/such/out.glb").string());
+    CHECK(r.exit_code == 5);
     CHECK(!fs::exists(dir / "no"));
   }
   SECTION("an output that is not .glb or .gltf is a usage error") {
-    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
-    CHECK(r.code == 2);
+    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
+    CHECK(r.exit_code == 2);
   }
   SECTION("joints that exclude every bone make the bind fail") {
-    const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");
-    CHECK(r.code == 4);
+    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");
+    CHECK(r.exit_code == 4);
     CHECK(r.output.find("no joint can carry weight") != std::string::npos);
   }
   std::ifstream kept(out);
@@ -182,15 +175,15 @@ TEST_CASE("cli: --verify proves the Vulkan path equal to the CPU reference on ev
     const std::string stem = fs::path(m).stem().string();
     const std::string gpu = (dir / (stem + ".gpu.glb")).string(), cpu = (dir / (stem + ".cpu.glb")).string();
     const std::string report = (dir / (stem + ".json")).string();
-    Run r = run("bind " + model(m) + " -o " + gpu + " --resolution 96 --device gpu --verify -q --report " + report);
+    aiw::test::CommandResult r = run("bind " + model(m) + " -o " + gpu + " --resolution 96 --device gpu --verify -q --report " + report);
     INFO(m << "\n" << r.output);
-    REQUIRE(r.code == 0);
+    REQUIRE(r.exit_code == 0);
     std::ifstream rf(report);
     const nlohmann::json rep = nlohmann::json::parse(rf);
     CHECK(rep["device"]["path"] == "gpu");
     CHECK(rep["skins"][0]["distance"]["verified"].is_string());
     r = run("bind " + model(m) + " -o " + cpu + " --resolution 96 --device cpu -q");
-    REQUIRE(r.code == 0);
+    REQUIRE(r.exit_code == 0);
     // the same weights, bit for bit: the two files are identical
     std::ifstream a(gpu, std::ios::binary), b(cpu, std::ios::binary);
     const std::string ga((std::istreambuf_iterator<char>(a)), {}), cb((std::istreambuf_iterator<char>(b)), {});
@@ -199,19 +192,19 @@ TEST_CASE("cli: --verify proves the Vulkan path equal to the CPU reference on ev
 }
 
 TEST_CASE("cli: --verify needs the Vulkan path", "[cli]") {
-  const Run r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " +
+  const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " +
                     (scratch("verify-cpu") / "x.glb").string() + " --device cpu --verify");
-  CHECK(r.code == 2);
+  CHECK(r.exit_code == 2);
   CHECK(r.output.find("--verify") != std::string::npos);
 }
 
 TEST_CASE("cli: a grid too large for the device fails at once, naming what it needs and what fits", "[cli][gpu]") {
   if (!aiw::test::gpu_test_context()) return;
   const fs::path out = scratch("too-large") / "big.glb";
-  const Run r = run("bind " + model("khronos-CesiumMan/CesiumMan.glb") + " -o " + out.string() +
+  const aiw::test::CommandResult r = run("bind " + model("khronos-CesiumMan/CesiumMan.glb") + " -o " + out.string() +
                     " --resolution 2048 --device gpu -q");
   INFO(r.output);
-  CHECK(r.code == 6);
+  CHECK(r.exit_code == 6);
   CHECK(r.output.find("MiB") != std::string::npos);
   CHECK(r.output.find("largest resolution that fits is") != std::string::npos);
   CHECK(!fs::exists(out));

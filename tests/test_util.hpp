@@ -85,6 +85,11 @@ inline CommandResult run_command(const std::string& command) {
   return result;
 }
 
+#ifdef AIW_EXE
+// Runs the aiw executable under test with `args` (a shell-quoted argument string).
+inline CommandResult run_aiw(const std::string& args) { return run_command(std::string(AIW_EXE) + " " + args); }
+#endif
+
 // Whether a program is on PATH.
 inline bool have_program(const std::string& name) {
   return run_command("command -v '" + name + "' >/dev/null").exit_code == 0;
