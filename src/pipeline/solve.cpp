@@ -25,9 +25,11 @@ size_t count_reached(const std::vector<uint32_t>& d) {
 
 }  // namespace
 
-SolveOutput solve_distances_cpu(const SolveInput& in, Progress& progress) {
+// Dijkstra for every bone (bones in parallel); `visit(b, field)` sees each bone's whole field. Fills the
+// sampled distances and reached counts of `out`.
+template <class Visit>
+void solve_each_bone_cpu(const SolveInput& in, Progress& progress, SolveOutput& out, Visit visit) {
   const size_t nb = in.sources.size(), nv = in.sample.size();
-  SolveOutput out;
   out.sampled.assign(nv * nb, kUnreached);
   out.reached.assign(nb, 0);
   std::atomic<size_t> finished{0};
@@ -36,9 +38,15 @@ SolveOutput solve_distances_cpu(const SolveInput& in, Progress& progress) {
     out.reached[b] = int64_t(count_reached(d));
     for (size_t v = 0; v < nv; ++v)
       if (in.sample[v] >= 0) out.sampled[v * nb + b] = d[size_t(in.sample[v])];
+    visit(b, d);
     progress.update(double(++finished) / double(nb));
   });
   out.stats = {{"path", "cpu"}, {"algorithm", "Dijkstra (bucket queue)"}, {"threads", in.threads}};
+}
+
+SolveOutput solve_distances_cpu(const SolveInput& in, Progress& progress) {
+  SolveOutput out;
+  solve_each_bone_cpu(in, progress, out, [](size_t, const std::vector<uint32_t>&) {});
   return out;
 }
 
@@ -63,21 +71,31 @@ SolveOutput solve_distances_gpu(VulkanContext& ctx, const SolveInput& in, Progre
 
 SolveOutput verify_distances(VulkanContext& ctx, const SolveInput& in, const std::vector<std::string>& names,
                              Progress& progress) {
-  SolveOutput cpu = solve_distances_cpu(in, progress);
   GpuDistanceStats stats;
   const auto fields = anatomic_distance_gpu(ctx, *in.graph, in.neighbors, in.costs, in.sources, &stats);
+  // per bone, the first voxel where the GPU field differs from Dijkstra's (SIZE_MAX: none)
+  std::vector<size_t> first(in.sources.size(), SIZE_MAX);
+  std::vector<uint32_t> cpu_value(in.sources.size(), 0);
+  SolveOutput cpu;
+  solve_each_bone_cpu(in, progress, cpu, [&](size_t b, const std::vector<uint32_t>& ref) {
+    for (size_t i = 0; i < ref.size(); ++i)
+      if (fields[b][i] != ref[i]) {
+        first[b] = i;
+        cpu_value[b] = ref[i];
+        return;
+      }
+  });
   const TraversalGraph& g = *in.graph;
-  for (size_t b = 0; b < in.sources.size(); ++b) {
-    const std::vector<uint32_t> ref = anatomic_distance_dijkstra(problem(in, b));
-    for (size_t i = 0; i < ref.size(); ++i) {
-      if (fields[b][i] == ref[i]) continue;
-      const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[i]);
-      auto show = [](uint32_t x) { return x == kUnreached ? std::string("unreached") : std::to_string(x); };
-      fail(ErrorKind::Internal, "--verify: the GPU and CPU anatomic distances differ for bone '" + names[b] +
-                                    "' at voxel (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
-                                    std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " + show(ref[i]) +
-                                    " (fixed-point units, " + std::to_string(kDistanceUnits) + " per voxel)");
-    }
+  for (size_t b = 0; b < first.size(); ++b) {
+    if (first[b] == SIZE_MAX) continue;
+    const size_t i = first[b];
+    const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[i]);
+    auto show = [](uint32_t x) { return x == kUnreached ? std::string("unreached") : std::to_string(x); };
+    fail(ErrorKind::Internal, "--verify: the GPU and CPU anatomic distances differ for bone '" + names[b] +
+                                  "' at voxel (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                                  std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " +
+                                  show(cpu_value[b]) + " (fixed-point units, " + std::to_string(kDistanceUnits) +
+                                  " per voxel)");
   }
   cpu.stats["verified"] = "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone";
   cpu.stats["gpu_passes"] = stats.passes;
