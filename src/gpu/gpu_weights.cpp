@@ -1,5 +1,6 @@
 #include "gpu/gpu_weights.hpp"
 
+#include <chrono>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -36,7 +37,8 @@ std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>&
 
 std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
                                                       const std::vector<double>& offsets, int bones,
-                                                      const WeightOptions& o) {
+                                                      const WeightOptions& o, GpuWeightsStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
   check_weight_options(o, bones);
   if (!ctx.info().shader_float64)
     fail(ErrorKind::Device, ctx.info().name + " has no 64-bit floats (shaderFloat64), which the GPU weights need");
@@ -53,8 +55,11 @@ std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const 
   Push push{o.alpha, o.prune, kMinWeightDistance, double(kDistanceUnits), uint32_t(nv), uint32_t(bones),
             uint32_t(o.max_influences), 0};
   CommandRecorder rec(ctx);
+  rec.timestamp();
   rec.dispatch(pipe, {dist, offs, result}, push, nv);
+  rec.timestamp();
   rec.submit_and_wait();
+  if (stats) stats->device_ms = rec.elapsed_ms();
   const std::vector<uint32_t> words = result.download_vector<uint32_t>(nv * kWordsPerVertex);
   std::vector<size_t> unreached;
   for (size_t v = 0; v < nv; ++v) {
@@ -68,6 +73,7 @@ std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const 
     if (vw.count == 0) unreached.push_back(v);
   }
   if (!unreached.empty()) fail_unreached_vertices(unreached);
+  if (stats) stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

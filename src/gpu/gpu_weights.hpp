@@ -11,12 +11,18 @@
 
 namespace aiw {
 
+struct GpuWeightsStats {
+  double device_ms = 0;  // GPU time of the kernel (timestamps; 0 without them)
+  double wall_ms = 0;    // the whole call: uploads, kernel, read-back
+};
+
 // distances: row-major vertices x bones in fixed-point units (kUnreached where unreached); offsets: per
 // vertex. Throws aiw::Error(Bind) for a vertex no bone reaches (as the CPU), Error(Device) when the device
 // has no 64-bit floats.
 std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
                                                       const std::vector<double>& offsets, int bones,
-                                                      const WeightOptions& options);
+                                                      const WeightOptions& options,
+                                                      GpuWeightsStats* stats = nullptr);
 
 // The CPU reference on the same inputs: distances converted as the bind does (d / kDistanceUnits + offset).
 std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,

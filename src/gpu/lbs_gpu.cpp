@@ -1,6 +1,7 @@
 #include "gpu/lbs_gpu.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "core/error.hpp"
@@ -20,7 +21,8 @@ LbsGpuBuffers skin_positions_normals_gpu_buffers(VulkanContext& ctx, const std::
                                                  const std::vector<glm::vec3>& rest_normals,
                                                  const std::vector<std::array<uint16_t, 8>>& joints,
                                                  const std::vector<std::array<float, 8>>& weights,
-                                                 const std::vector<glm::dmat4>& skin_matrix) {
+                                                 const std::vector<glm::dmat4>& skin_matrix, LbsGpuStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
   const size_t n = rest.size();
   if (joints.size() != n || weights.size() != n || (!rest_normals.empty() && rest_normals.size() != n))
     fail(ErrorKind::Internal, "skin_positions_normals_gpu: " + std::to_string(n) + " vertices but " +
@@ -64,8 +66,14 @@ LbsGpuBuffers skin_positions_normals_gpu_buffers(VulkanContext& ctx, const std::
   const ComputePipeline& p = ctx.pipeline(shaders::lbs(), 7, sizeof(LbsPush));
   CommandRecorder rec(ctx);
   const LbsPush push{uint32_t(n), uint32_t(skin_matrix.size())};
+  rec.timestamp();
   rec.dispatch(p, {b.rest, b.rest_normals, b.joints, b.weights, b.skin, b.posed, b.posed_normals}, push, n);
+  rec.timestamp();
   rec.submit_and_wait();
+  if (stats) {
+    stats->device_ms = rec.elapsed_ms();
+    stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
   return b;
 }
 
@@ -87,9 +95,14 @@ SkinnedPositionsNormals skin_positions_normals_gpu(VulkanContext& ctx, const std
                                                    const std::vector<glm::vec3>& rest_normals,
                                                    const std::vector<std::array<uint16_t, 8>>& joints,
                                                    const std::vector<std::array<float, 8>>& weights,
-                                                   const std::vector<glm::dmat4>& skin_matrix) {
-  const LbsGpuBuffers b = skin_positions_normals_gpu_buffers(ctx, rest, rest_normals, joints, weights, skin_matrix);
-  return download_skinned(b, !rest_normals.empty());
+                                                   const std::vector<glm::dmat4>& skin_matrix,
+                                                   LbsGpuStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LbsGpuBuffers b =
+      skin_positions_normals_gpu_buffers(ctx, rest, rest_normals, joints, weights, skin_matrix, stats);
+  SkinnedPositionsNormals out = download_skinned(b, !rest_normals.empty());
+  if (stats) stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 }  // namespace aiw

@@ -26,19 +26,26 @@ struct LbsGpuBuffers {
   Buffer posed, posed_normals;                       // outputs: vec4 xyz1 / xyz0 per vertex
 };
 
+struct LbsGpuStats {
+  double device_ms = 0;  // GPU time of the skinning kernel (timestamps; 0 without them)
+  double wall_ms = 0;    // the whole call: packing, uploads, kernel (and read-back for the host variant)
+};
+
 // Uploads the inputs and skins on the device; the outputs stay in the returned buffers.
 LbsGpuBuffers skin_positions_normals_gpu_buffers(VulkanContext& ctx, const std::vector<glm::vec3>& rest,
                                                  const std::vector<glm::vec3>& rest_normals,
                                                  const std::vector<std::array<uint16_t, 8>>& joints,
                                                  const std::vector<std::array<float, 8>>& weights,
-                                                 const std::vector<glm::dmat4>& skin_matrix);
+                                                 const std::vector<glm::dmat4>& skin_matrix,
+                                                 LbsGpuStats* stats = nullptr);
 
 // The same, read back to the host.
 SkinnedPositionsNormals skin_positions_normals_gpu(VulkanContext& ctx, const std::vector<glm::vec3>& rest,
                                                    const std::vector<glm::vec3>& rest_normals,
                                                    const std::vector<std::array<uint16_t, 8>>& joints,
                                                    const std::vector<std::array<float, 8>>& weights,
-                                                   const std::vector<glm::dmat4>& skin_matrix);
+                                                   const std::vector<glm::dmat4>& skin_matrix,
+                                                   LbsGpuStats* stats = nullptr);
 
 // Reads back the outputs of `b` (positions, and normals when `normals`).
 SkinnedPositionsNormals download_skinned(const LbsGpuBuffers& b, bool normals = true);

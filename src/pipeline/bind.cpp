@@ -66,11 +66,6 @@ WeldedSkin weld_skin(const GltfDocument& doc, int skin) {
   return w;
 }
 
-std::string mesh_name(const GltfDocument& doc, int mesh) {
-  const std::string& n = doc.model.meshes[mesh].name;
-  return "mesh " + std::to_string(mesh) + (n.empty() ? "" : " '" + n + "'");
-}
-
 bool inside_grid(const GridSpec& g, const TriMesh& m) {
   const glm::dvec3 lo = m.bbox_min(), hi = m.bbox_max();
   const glm::dvec3 top = g.origin + glm::dvec3(g.dims) * g.width;
@@ -138,19 +133,24 @@ void check_device_fits(const VulkanContext& ctx, const glm::dvec3& lo, const glm
 }
 
 // Stage 1 for the skin on the chosen path (Exterior/Interior/Boundary per voxel).
+// On the GPU path, the kernels' device time is added to `device_ms`.
 std::vector<VoxelClass> skin_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
-                                    Progress& progress) {
+                                    Progress& progress, double& device_ms) {
   if (!opt.gpu) return voxelize_skin(grid, mesh, [&](double f) { progress.update(f); });
-  std::vector<VoxelClass> cls = voxelize_skin_gpu(*opt.gpu, grid, mesh);
+  GpuVoxelizeStats st;
+  std::vector<VoxelClass> cls = voxelize_skin_gpu(*opt.gpu, grid, mesh, &st);
+  device_ms += st.device_ms;
   if (opt.verify) verify_grid(grid, cls, voxelize_skin(grid, mesh), "the skin");
   return cls;
 }
 
 // The occupancy of a bone or muscle mesh on the chosen path; `what` names it in errors.
 std::vector<uint8_t> occupancy_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
-                                      const std::string& what) {
+                                      const std::string& what, double& device_ms) {
   if (!opt.gpu) return voxelize_occupancy(grid, mesh);
-  std::vector<uint8_t> occ = voxelize_occupancy_gpu(*opt.gpu, grid, mesh);
+  GpuVoxelizeStats st;
+  std::vector<uint8_t> occ = voxelize_occupancy_gpu(*opt.gpu, grid, mesh, &st);
+  device_ms += st.device_ms;
   if (opt.verify) verify_grid(grid, occ, voxelize_occupancy(grid, mesh), what);
   return occ;
 }
@@ -200,7 +200,9 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
   // Stage: voxelize the skin.
   progress.stage(skin_label + ": voxelize skin at " + std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) +
                  "x" + std::to_string(grid.dims.z));
-  const std::vector<VoxelClass> cls = skin_voxels(grid, welded.mesh, opt, progress);
+  // GPU path: device time (timestamps) of each stage's kernels, for the report and benchmarks/.
+  double skin_device_ms = 0, anatomy_device_ms = 0;
+  const std::vector<VoxelClass> cls = skin_voxels(grid, welded.mesh, opt, progress, skin_device_ms);
   progress.end();
   size_t counts[3] = {0, 0, 0};
   for (VoxelClass c : cls) ++counts[int(c)];
@@ -224,7 +226,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       if (!inside_grid(grid, mu.mesh))
         fail(ErrorKind::Input, anatomy->path + ": muscle '" + mu.name + "' (" + mu.source +
                                    ") reaches outside the skin's bounding box; check the manifest's units and transform");
-      const std::vector<uint8_t> occ = occupancy_voxels(grid, mu.mesh, opt, "muscle '" + mu.name + "'");
+      const std::vector<uint8_t> occ = occupancy_voxels(grid, mu.mesh, opt, "muscle '" + mu.name + "'", anatomy_device_ms);
       size_t n = 0;
       for (size_t i = 0; i < occ.size(); ++i)
         if (occ[i] && cls[i] != VoxelClass::Exterior) muscle_masks[i] |= uint64_t(1) << m, ++n;
@@ -236,7 +238,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       if (!inside_grid(grid, bo.mesh))
         fail(ErrorKind::Input, anatomy->path + ": bone '" + bo.name + "' (" + bo.source +
                                    ") lies outside the skin's bounding box; check the manifest's units and transform");
-      bone_occupancy.push_back(occupancy_voxels(grid, bo.mesh, opt, "bone '" + bo.name + "'"));
+      bone_occupancy.push_back(occupancy_voxels(grid, bo.mesh, opt, "bone '" + bo.name + "'", anatomy_device_ms));
       size_t total = 0, inside = 0;
       for (size_t i = 0; i < cls.size(); ++i)
         if (bone_occupancy.back()[i]) ++total, inside += cls[i] != VoxelClass::Exterior;
@@ -358,6 +360,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
 
   // Stage: weights (Eq. 2) and scatter to the primitives.
   progress.stage(skin_label + ": weights");
+  GpuWeightsStats weights_stats;
   std::vector<double> offsets(nv, 0.0);  // vertex to its sample voxel's centre, voxel widths
   for (size_t v = 0; v < nv; ++v)
     if (sample[v] >= 0) {
@@ -365,7 +368,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       offsets[v] = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
     }
   const std::vector<VertexWeights> vw =
-      opt.gpu ? weights_from_distances_gpu(*opt.gpu, solved.sampled, offsets, int(nb), opt.weights)
+      opt.gpu ? weights_from_distances_gpu(*opt.gpu, solved.sampled, offsets, int(nb), opt.weights, &weights_stats)
               : weights_from_fixed_point(solved.sampled, offsets, int(nb), opt.weights);
   if (opt.gpu && opt.verify) verify_weights(vw, weights_from_fixed_point(solved.sampled, offsets, int(nb), opt.weights));
   const int k = opt.weights.max_influences > 4 ? 8 : 4;
@@ -396,6 +399,12 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
                   {"reached_voxels", reached[b] >= 0 ? nlohmann::json(reached[b]) : nlohmann::json()},
                   {"weighted_vertices", per_bone_vertices[b]},
                   {"mode", bones[b].anatomic ? "AIW" : "GVB"}});
+  if (opt.gpu) {
+    nlohmann::json dm = {{"voxelize skin", skin_device_ms}, {"weights", weights_stats.device_ms}};
+    if (anatomy) dm["voxelize anatomy"] = anatomy_device_ms;
+    dm["anatomic distance"] = solved.stats.value(opt.verify ? "gpu_device_ms" : "device_ms", 0.0);
+    rep["device_ms"] = dm;
+  }
   rep["joints"] = jointsj;
   rep["bones"] = bj;
   rep["warnings"] = skin_warnings;

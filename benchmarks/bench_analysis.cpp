@@ -1,0 +1,81 @@
+#include "bench_analysis.hpp"
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "bench_stats.hpp"
+
+namespace aiw::bench {
+
+const std::vector<std::string>& compared_stages() {
+  static const std::vector<std::string> s = {"voxelize skin", "voxelize anatomy", "anatomic distance", "weights", "LBS",
+                                             "bind total"};
+  return s;
+}
+
+double stage_median(const nlohmann::json& row, const std::string& stage) {
+  if (row.contains("skipped")) return -1;
+  if (stage == "bind total") return row["bind_total"]["median_s"].get<double>();
+  if (!row.contains("stages") || !row["stages"].contains(stage)) return -1;
+  return row["stages"][stage]["median_s"].get<double>();
+}
+
+namespace {
+using Key = std::tuple<std::string, std::string, int>;
+Key key_of(const nlohmann::json& r) {
+  return {r["model"].get<std::string>(), r["mode"].get<std::string>(), r["resolution"].get<int>()};
+}
+}  // namespace
+
+void add_ratios(nlohmann::json& rows) {
+  std::map<Key, const nlohmann::json*> cpu;
+  for (const auto& r : rows)
+    if (r["path"] == "cpu" && !r.contains("skipped")) cpu[key_of(r)] = &r;
+  for (auto& r : rows) {
+    if (r["path"] != "gpu" || r.contains("skipped")) continue;
+    const auto c = cpu.find(key_of(r));
+    if (c == cpu.end()) continue;
+    nlohmann::json ratio = nlohmann::json::object();
+    for (const auto& s : compared_stages()) {
+      const double a = stage_median(*c->second, s), b = stage_median(r, s);
+      if (a > 0 && b > 0) ratio[s] = a / b;
+    }
+    r["speedup_vs_cpu"] = ratio;
+  }
+}
+
+nlohmann::json slopes(const nlohmann::json& rows) {
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<const nlohmann::json*>> series;
+  for (const auto& r : rows)
+    if (!r.contains("skipped"))
+      series[{r["model"].get<std::string>(), r["mode"].get<std::string>(), r["path"].get<std::string>()}].push_back(&r);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [key, list] : series) {
+    if (list.size() < 2) continue;
+    std::vector<double> res, vox;
+    for (const auto* r : list) {
+      res.push_back((*r)["resolution"].get<double>());
+      vox.push_back((*r)["voxels"]["traversable"].get<double>());
+    }
+    nlohmann::json s = {{"model", std::get<0>(key)},
+                        {"mode", std::get<1>(key)},
+                        {"path", std::get<2>(key)},
+                        {"from", res.front()},
+                        {"to", res.back()},
+                        {"traversable_voxels", log_log_slope(res, vox)}};
+    for (const auto& st : compared_stages()) {
+      std::vector<double> x, t;
+      for (const auto* r : list) {
+        const double m = stage_median(*r, st);
+        if (m >= 0) x.push_back((*r)["resolution"].get<double>()), t.push_back(m);
+      }
+      const double slope = log_log_slope(x, t);
+      if (!std::isnan(slope)) s["stages"][st] = slope;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace aiw::bench
