@@ -88,6 +88,10 @@ if(AIW_BUILD_BENCHMARKS)
   if(AIW_BENCH_SOURCES)
     add_executable(aiw_bench ${AIW_BENCH_SOURCES})
     target_link_libraries(aiw_bench PRIVATE aiw_lib)
+    if(TARGET aiw_tests)  # tests/test_bench.cpp runs it
+      target_compile_definitions(aiw_tests PRIVATE AIW_BENCH_EXE="$<TARGET_FILE:aiw_bench>")
+      add_dependencies(aiw_tests aiw_bench)
+    endif()
   endif()
 endif()
 
