@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <malloc.h>
 #include <sched.h>
 #include <set>
 
@@ -33,6 +34,7 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 }
 
 bool reset_peak_resident() {
+  malloc_trim(0);  // hand freed heap back first, so that the new mark is what the process really holds
   std::ofstream f("/proc/self/clear_refs");
   if (!f) return false;
   f << "5";

@@ -19,7 +19,8 @@ Spread spread_of(std::vector<double> samples);
 // clamped to 1e-9 so that a zero time does not break the fit). NaN when it cannot be fitted.
 double log_log_slope(const std::vector<double>& x, const std::vector<double>& y);
 
-// Resets the process's peak resident memory to what it holds now; false where the kernel does not
+// Returns freed heap memory to the system and resets the process's peak resident memory to what it
+// then holds; false where the kernel does not
 // allow it (then peak_resident_now() is the peak since the process started).
 bool reset_peak_resident();
 // Peak resident memory (VmHWM) in bytes since the process started or the last reset.

@@ -4,15 +4,19 @@
 # benchmarks/device_prepare.sh (packages into .device/debs), then on the device machine:
 #     bash benchmarks/device_check.sh          (with the device tool: carry [".device"])
 # It unpacks the packages under /tmp/aiw-root (never into /), builds aiw_bench there, prints the
-# Vulkan devices it sees and runs aiw_bench on both paths at 256, 384 and 1024 (CesiumMan, Fox),
-# writing $OUT/bench.md (its first line names the Vulkan device), $OUT/bench.json, $OUT/device.txt
-# (aiw version) and $OUT/log.txt ($OUT defaults to ./out).
-# Tested end to end on lavapipe: AIW_DEVICE_CHECK_RES and AIW_DEVICE_CHECK_RUNS override the sizes.
+# Vulkan devices it sees and runs aiw_bench on both paths:
+#   1. CesiumMan and Fox (GVB) at 256, 384, 768 and 1024  -> $OUT/bench.md, $OUT/bench.json
+#   2. the shoulder with its anatomy (AIW) at 256 and 512 -> $OUT/bench-aiw.md, $OUT/bench-aiw.json
+# plus $OUT/device.txt (aiw version, Vulkan devices) and $OUT/log.txt ($OUT defaults to ./out). Each
+# part writes its files as soon as it ends, so a run cut short keeps what finished.
+# Tested end to end on lavapipe: AIW_DEVICE_CHECK_RES, AIW_DEVICE_CHECK_AIW_RES and
+# AIW_DEVICE_CHECK_RUNS override the sizes and runs.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 out="${OUT:-$here/out}"
 mkdir -p "$out"
 exec > >(tee "$out/log.txt") 2>&1
+start=$(date +%s)
 root=/tmp/aiw-root
 if [ -d "$here/.device/debs" ]; then
   mkdir -p "$root"
@@ -26,14 +30,25 @@ else
   prefix=""
 fi
 # The NVIDIA driver's ICD, where the device image keeps it (see the device tool's README).
-nv=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv" VK_ICD_FILENAMES="$nv"; fi
+for nv in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json /usr/share/vulkan/icd.d/nvidia_icd.json \
+          /etc/vulkan/icd.d/nvidia_icd.json; do
+  if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$nv" ]; then export VK_DRIVER_FILES="$nv" VK_ICD_FILENAMES="$nv"; fi
+done
+echo "device_check: VK_DRIVER_FILES=${VK_DRIVER_FILES:-<loader default>}"
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv 2>/dev/null || true
 build=/tmp/aiw-device-build
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAIW_BUILD_TESTS=OFF $prefix
 cmake --build "$build" --target aiw_bench aiw -j "$(nproc)"
 "$build/aiw" --version | tee "$out/device.txt"
-res="${AIW_DEVICE_CHECK_RES:-256,384,1024}"
+echo "device_check: built in $(( $(date +%s) - start )) s"
 runs="${AIW_DEVICE_CHECK_RUNS:-3}"
-"$build/aiw_bench" --runs "$runs" --resolutions "$res" --device both --json "$out/bench.json" \
-  "$here/data/rigged/khronos-CesiumMan/CesiumMan.glb" "$here/data/rigged/khronos-Fox/Fox.glb" | tee "$out/bench.md"
-echo "device_check: done; results in $out"
+"$build/aiw_bench" --runs "$runs" --resolutions "${AIW_DEVICE_CHECK_RES:-256,384,768,1024}" --device both \
+  --json "$out/bench.json" --markdown "$out/bench.md" \
+  "$here/data/rigged/khronos-CesiumMan/CesiumMan.glb" "$here/data/rigged/khronos-Fox/Fox.glb" >/dev/null
+head -5 "$out/bench.md" | tee -a "$out/device.txt"
+echo "device_check: GVB part done at $(( $(date +%s) - start )) s"
+"$build/aiw_bench" --runs "$runs" --resolutions "${AIW_DEVICE_CHECK_AIW_RES:-256,512}" --device both \
+  --json "$out/bench-aiw.json" --markdown "$out/bench-aiw.md" \
+  --anatomy "$here/examples/shoulder/shoulder.anatomy.json" "$here/examples/shoulder/shoulder.glb" >/dev/null
+cat "$out/bench.md" "$out/bench-aiw.md"
+echo "device_check: done in $(( $(date +%s) - start )) s; results in $out"

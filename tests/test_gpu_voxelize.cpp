@@ -280,3 +280,22 @@ TEST_CASE("gpu voxelize: CesiumMan timings at resolution 256 and 384", "[.bench]
   }
   test::check_validation_clean(*ctx);
 }
+
+TEST_CASE("gpu voxelize: occupancies on windows that stick out of, miss or fill the grid", "[gpu][voxelize]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  const GridSpec g = unit_grid({18, 22, 15});
+  const TriMesh meshes[] = {
+      box_mesh(glm::dvec3(4, 5, 6), glm::dvec3(7, 8, 9)),         // faces on voxel planes
+      box_mesh(glm::dvec3(-5, 1.2, 1.7), glm::dvec3(25, 3.5, 4)),  // clipped at both ends of x
+      box_mesh(glm::dvec3(-3), glm::dvec3(40)),                    // encloses the whole grid
+      box_mesh(glm::dvec3(30), glm::dvec3(31)),                    // misses the grid
+  };
+  for (const TriMesh& m : meshes) {
+    const auto gpu = voxelize_occupancy_gpu(*ctx, g, m);
+    REQUIRE(differing_voxels(g, gpu, voxelize_occupancy(g, m)) == 0);
+  }
+  const auto all = voxelize_occupancy_gpu(*ctx, g, meshes[2]);
+  CHECK(std::count(all.begin(), all.end(), uint8_t(1)) == g.count());
+  test::check_validation_clean(*ctx);
+}

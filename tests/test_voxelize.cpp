@@ -559,3 +559,70 @@ TEST_CASE("voxelize: a vertex far outside the grid, or a grid too big for int64,
   huge.dims.y = kMaxGridDim + 1;
   REQUIRE_THROWS_AS(interior_votes(huge, {}), Error);
 }
+
+// ---- occupancy on the mesh's window ----
+
+namespace {
+// The whole-grid occupancy, without a window: the specification voxelize_occupancy must equal.
+std::vector<uint8_t> whole_grid_occupancy(const GridSpec& g, const TriMesh& mesh) {
+  const auto tris = snap_triangles(g, mesh);
+  std::vector<uint8_t> f;
+  mark_boundary(g, tris, f);
+  const auto votes = interior_votes(g, tris);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = (f[i] || interior_by_votes(votes[i])) ? 1 : 0;
+  return f;
+}
+TriMesh moved(TriMesh m, const glm::dvec3& scale, const glm::dvec3& offset) {
+  for (auto& p : m.positions) p = glm::vec3(glm::dvec3(p) * scale + offset);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("voxelize: occupancy on the mesh's window equals the whole grid's, bit for bit", "[voxelize]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const GridSpec g = [] {
+    GridSpec s;
+    s.origin = glm::dvec3(-1.25, 0.5, 2.0);
+    s.width = 0.5;
+    s.dims = glm::ivec3(23, 31, 19);
+    return s;
+  }();
+  const glm::dvec3 size = glm::dvec3(g.dims) * g.width;
+  const TriMesh shapes[] = {uv_sphere(1.0, 20, 10), torus(1.0, 0.4, 24, 12), box_mesh(glm::dvec3(-1), glm::dvec3(1))};
+  int windowed = 0, clipped = 0, missed = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const TriMesh& shape = shapes[trial % 3];
+    const glm::dvec3 scale(0.5 + 3 * u(rng), 0.5 + 3 * u(rng), 0.5 + 3 * u(rng));
+    // centres from a bit outside the grid to a bit past it, so meshes stick out or miss it
+    glm::dvec3 centre = g.origin + glm::dvec3(u(rng) * 1.4 - 0.2, u(rng) * 1.4 - 0.2, u(rng) * 1.4 - 0.2) * size;
+    if (trial % 5 == 0) centre = g.origin + glm::round((centre - g.origin) / g.width) * g.width;  // faces on voxel planes
+    const TriMesh m = moved(shape, trial % 5 == 0 ? glm::dvec3(2 * g.width) : scale, centre);
+    const GridWindow w = mesh_window(g, snap_triangles(g, m));
+    windowed += !w.empty() && w.grid.count() < g.count();
+    clipped += !w.empty() && (glm::any(glm::equal(w.first, glm::ivec3(0))) ||
+                              glm::any(glm::equal(w.first + w.grid.dims, g.dims)));
+    missed += w.empty();
+    INFO("trial " << trial);
+    REQUIRE(voxelize_occupancy(g, m) == whole_grid_occupancy(g, m));
+  }
+  // the trials covered small windows, windows clipped by the grid, and meshes that miss it
+  CHECK(windowed > 20);
+  CHECK(clipped > 10);
+  CHECK(missed > 0);
+}
+
+TEST_CASE("voxelize: a mesh's window is its lattice box plus one voxel, clipped to the grid", "[voxelize]") {
+  const GridSpec g = unit_grid(20);
+  // a box with faces exactly on voxel planes x = 4 and x = 7: touching voxels 3 and 7 count
+  const GridWindow w = mesh_window(g, snap_triangles(g, box_mesh(glm::dvec3(4, 5, 6), glm::dvec3(7, 8, 9))));
+  CHECK(w.first == glm::ivec3(3, 4, 5));
+  CHECK(w.grid.dims == glm::ivec3(6, 6, 6));
+  CHECK(w.grid.origin == glm::dvec3(3, 4, 5));
+  // clipped at both ends of x, and one that misses the grid entirely
+  const GridWindow c = mesh_window(g, snap_triangles(g, box_mesh(glm::dvec3(-5, 1, 1), glm::dvec3(25, 2.5, 2.5))));
+  CHECK(c.first == glm::ivec3(0, 0, 0));
+  CHECK(c.grid.dims == glm::ivec3(20, 4, 4));
+  CHECK(mesh_window(g, snap_triangles(g, box_mesh(glm::dvec3(30), glm::dvec3(31)))).empty());
+  CHECK(voxelize_occupancy(g, box_mesh(glm::dvec3(30), glm::dvec3(31))) == std::vector<uint8_t>(8000, 0));
+}

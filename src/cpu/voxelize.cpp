@@ -3,6 +3,7 @@
 // (voxelize_interior.cpp).
 #include "cpu/voxelize.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -74,13 +75,51 @@ std::vector<VoxelClass> voxelize_skin(const GridSpec& grid, const TriMesh& skin,
   return classes;
 }
 
+GridWindow mesh_window(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles) {
+  GridWindow w;
+  w.grid = grid;
+  w.grid.dims = glm::ivec3(0);
+  if (triangles.empty()) return w;
+  glm::i64vec3 lo = triangles[0].v[0], hi = lo;
+  for (const auto& t : triangles)
+    for (const auto& v : t.v) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  glm::ivec3 first, last;
+  for (int a = 0; a < 3; ++a) {
+    first[a] = int(std::max<int64_t>(0, floor_div(lo[a], kLatticeUnits) - 1));
+    last[a] = int(std::min<int64_t>(grid.dims[a] - 1, floor_div(hi[a], kLatticeUnits) + 1));
+    if (first[a] > last[a]) return w;  // the triangles miss the grid
+  }
+  w.first = first;
+  w.grid.dims = last - first + 1;
+  w.grid.origin = grid.origin + glm::dvec3(first) * grid.width;
+  const glm::i64vec3 shift = glm::i64vec3(first) * kLatticeUnits;
+  w.triangles = triangles;
+  for (auto& t : w.triangles)
+    for (auto& v : t.v) v -= shift;
+  return w;
+}
+
+std::vector<uint8_t> scatter_window(const GridSpec& grid, const GridWindow& w, const std::vector<uint8_t>& values) {
+  std::vector<uint8_t> out(size_t(grid.count()), 0);
+  if (w.empty()) return out;
+  if (values.size() != size_t(w.grid.count())) fail(ErrorKind::Internal, "scatter_window: values do not fit the window");
+  const glm::ivec3 d = w.grid.dims;
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y) {
+      const uint8_t* row = &values[size_t(w.grid.index(0, y, z))];
+      std::copy(row, row + d.x, &out[size_t(grid.index(w.first.x, w.first.y + y, w.first.z + z))]);
+    }
+  return out;
+}
+
 std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh) {
-  const std::vector<LatticeTriangle> triangles = snap_triangles(grid, mesh);
+  const GridWindow w = mesh_window(grid, snap_triangles(grid, mesh));
+  if (w.empty()) return std::vector<uint8_t>(size_t(grid.count()), 0);
   std::vector<uint8_t> occupied;
-  mark_boundary(grid, triangles, occupied);
-  const std::vector<uint8_t> votes = interior_votes(grid, triangles);
+  mark_boundary(w.grid, w.triangles, occupied);
+  const std::vector<uint8_t> votes = interior_votes(w.grid, w.triangles);
   for (size_t i = 0; i < occupied.size(); ++i) occupied[i] = (occupied[i] || interior_by_votes(votes[i])) ? 1 : 0;
-  return occupied;
+  return scatter_window(grid, w, occupied);
 }
 
 }  // namespace aiw

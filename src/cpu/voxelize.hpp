@@ -113,6 +113,24 @@ std::vector<VoxelClass> voxelize_skin(const GridSpec& grid, const TriMesh& skin,
 
 // Occupancy of a closed (or nearly closed) mesh such as a bone or a muscle on the skin's grid:
 // 1 where the mesh would classify the voxel Boundary or Interior, else 0. Size grid.count().
+// Computed on the mesh's window (mesh_window) and scattered: the same result as on the whole grid,
+// at the cost of the mesh's own bounding box.
 std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh);
+
+// The part of `grid` that lattice triangles can affect: every voxel whose box one touches (their
+// lattice bounding box, one voxel more on each side, clipped to the grid) — so every voxel that
+// mark_boundary marks and every centre between two of their crossings. On it, as a grid of its own
+// with the triangles shifted by -kLatticeUnits * first (exact integers), mark_boundary and
+// interior_votes give exactly the whole grid's values there, and zeros lie outside it: along a
+// clipped side the window ends where the grid does, elsewhere no crossing lies beyond it.
+struct GridWindow {
+  GridSpec grid;                           // the window (dims 0 when the triangles miss the grid)
+  glm::ivec3 first{0};                     // its voxel (0, 0, 0) in the whole grid
+  std::vector<LatticeTriangle> triangles;  // in the window's lattice
+  bool empty() const { return grid.count() == 0; }
+};
+GridWindow mesh_window(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles);
+// The whole grid's array of per-voxel values: the window's `values` in place, zeros elsewhere.
+std::vector<uint8_t> scatter_window(const GridSpec& grid, const GridWindow& window, const std::vector<uint8_t>& values);
 
 }  // namespace aiw

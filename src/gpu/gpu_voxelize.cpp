@@ -222,14 +222,12 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 // Runs the whole voxelization and returns one byte per voxel: VoxelClass (mode 0) or occupancy (1).
-std::vector<uint8_t> detail::voxelize_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh, bool occupancy,
-                                          const GpuVoxelizeTuning& tuning, GpuVoxelizeStats* stats) {
+namespace {
+
+// The kernels on `grid` for triangles already on its lattice; fills st except wall_ms.
+std::vector<uint8_t> voxelize_lattice(VulkanContext& ctx, const GridSpec& grid, const std::vector<LatticeTriangle>& tris,
+                                      bool occupancy, const detail::GpuVoxelizeTuning& tuning, GpuVoxelizeStats& st) {
   const uint32_t mode = occupancy ? 1 : 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  GpuVoxelizeStats local;
-  GpuVoxelizeStats& st = stats ? *stats : local;
-  st = {};
-  const std::vector<LatticeTriangle> tris = snap_triangles(grid, mesh);
   check_lattice_bounds(grid, tris);
   st.triangles = uint32_t(tris.size());
 
@@ -353,6 +351,27 @@ std::vector<uint8_t> detail::voxelize_gpu(VulkanContext& ctx, const GridSpec& gr
 
   std::vector<uint8_t> result(count);
   out.download(result.data(), count);
+  return result;
+}
+
+}  // namespace
+
+std::vector<uint8_t> detail::voxelize_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh, bool occupancy,
+                                          const GpuVoxelizeTuning& tuning, GpuVoxelizeStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GpuVoxelizeStats local;
+  GpuVoxelizeStats& st = stats ? *stats : local;
+  st = {};
+  std::vector<LatticeTriangle> tris = snap_triangles(grid, mesh);
+  std::vector<uint8_t> result;
+  if (!occupancy) {
+    result = voxelize_lattice(ctx, grid, tris, false, tuning, st);
+  } else {
+    // An occupancy only on the mesh's window of the grid (as the CPU's voxelize_occupancy), scattered.
+    const GridWindow w = mesh_window(grid, tris);
+    result = w.empty() ? std::vector<uint8_t>(size_t(grid.count()), 0)
+                       : scatter_window(grid, w, voxelize_lattice(ctx, w.grid, w.triangles, true, tuning, st));
+  }
   st.wall_ms = ms_since(t0);
   return result;
 }
