@@ -8,6 +8,7 @@
 //
 // usage: aiw_bench [--runs N] [--resolutions 64,128,256,384] [--device cpu|gpu|both] [--threads T]
 //                  [--json FILE] [--markdown FILE] [-q] [--anatomy MANIFEST] MODEL [[--anatomy MANIFEST] MODEL]...
+//        aiw_bench --render RUN.json [--markdown FILE]      (the markdown of a saved run, re-rendered)
 // --anatomy applies to the MODEL that follows it. A Vulkan case whose grid does not fit the device
 // is listed as skipped (so 768 and 1024 run where the device has the memory). Exit codes as aiw's:
 // 2 bad usage, 3 bad input, 6 no Vulkan device (with --device gpu|both); no output file is written
@@ -16,6 +17,8 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -41,6 +44,7 @@ namespace {
 const char* kUsage =
     "usage: aiw_bench [--runs N] [--resolutions 64,128,256,384] [--device cpu|gpu|both] [--threads T]\n"
     "                 [--json FILE] [--markdown FILE] [-q] [--anatomy MANIFEST] MODEL [[--anatomy MANIFEST] MODEL]...\n"
+    "       aiw_bench --render RUN.json [--markdown FILE]   (re-render the markdown of a saved --json run)\n"
     "Times every stage of a bind on the CPU and/or the Vulkan device; --anatomy applies to the next MODEL.\n";
 
 struct Model {
@@ -50,7 +54,7 @@ struct Model {
 struct Args {
   int runs = 3, threads = 0;
   std::vector<int> resolutions = {64, 128, 256, 384};
-  std::string device = "both", json, markdown;
+  std::string device = "both", json, markdown, render;
   bool quiet = false;
   std::vector<Model> models;
   std::string command;
@@ -99,6 +103,7 @@ Args parse(int argc, char** argv) {
         fail(ErrorKind::Usage, "--device is cpu, gpu or both, not '" + a.device + "'");
     } else if (s == "--json") a.json = value();
     else if (s == "--markdown") a.markdown = value();
+    else if (s == "--render") a.render = value();
     else if (s == "--anatomy") pending_anatomy = value();
     else if (s == "-q" || s == "--quiet") a.quiet = true;
     else if (s == "-h" || s == "--help") {
@@ -112,7 +117,9 @@ Args parse(int argc, char** argv) {
   }
   if (!pending_anatomy.empty())
     fail(ErrorKind::Usage, "--anatomy " + pending_anatomy + " must come before the model it belongs to");
-  if (a.models.empty()) fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
+  if (!a.render.empty() && !a.models.empty())
+    fail(ErrorKind::Usage, "--render re-renders a saved run; it takes no models");
+  if (a.models.empty() && a.render.empty()) fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
   for (const std::string* out : {&a.json, &a.markdown}) {  // fail now, not after the whole benchmark
     if (out->empty()) continue;
     const std::filesystem::path dir = std::filesystem::absolute(*out).parent_path();
@@ -120,6 +127,38 @@ Args parse(int argc, char** argv) {
       fail(ErrorKind::Output, "cannot write " + *out + ": the folder " + dir.string() + " does not exist");
   }
   return a;
+}
+
+// What markdown_report reads of a saved run must be there (it indexes without checking).
+void check_saved_run(const nlohmann::json& doc, const std::string& path) {
+  auto need = [&](const nlohmann::json& o, std::initializer_list<const char*> keys, const std::string& where) {
+    for (const char* k : keys)
+      if (!o.is_object() || !o.contains(k))
+        fail(ErrorKind::Input, path + ": " + where + " has no \"" + k + "\"; is it a run saved by aiw_bench --json?");
+  };
+  need(doc, {"meta", "rows", "slopes"}, "the document");
+  need(doc["meta"], {"date", "command", "host", "threads", "runs", "host_copy_gbps"}, "meta");
+  if (doc["meta"].contains("device")) need(doc["meta"]["device"], {"name", "type", "driver", "copy_gbps", "copy_bytes"}, "meta.device");
+  for (const auto& r : doc["rows"]) {
+    need(r, {"model", "mode", "resolution", "path"}, "a row");
+    if (r.contains("skipped")) continue;
+    need(r, {"grids", "voxels", "bones", "stages", "bind_total", "distance", "memory"}, "a row");
+    need(r["bind_total"], {"median_s", "spread"}, "a row's bind_total");
+    need(r["memory"], {"peak_host_bytes"}, "a row's memory");
+    need(r["distance"], {"updates_per_s"}, "a row's distance");
+    need(r["distance"], r["path"] == "gpu" ? std::initializer_list<const char*>{"passes", "brick_visits", "voxel_updates",
+                                                                                "model_bytes_per_pass", "achieved_gbps"}
+                                          : std::initializer_list<const char*>{"voxels_settled"},
+         "a row's distance");
+    for (const auto& [k, v] : r["stages"].items()) need(v, {"median_s"}, "stage " + k);
+  }
+  for (const auto& s : doc["slopes"]) need(s, {"model", "mode", "path", "from", "to", "traversable_voxels"}, "a slope");
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(ErrorKind::Input, "cannot read " + path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 std::string utc_now() {
@@ -131,6 +170,19 @@ std::string utc_now() {
 
 int run(int argc, char** argv) {
   const Args args = parse(argc, argv);
+  if (!args.render.empty()) {
+    nlohmann::json saved;
+    try {
+      saved = nlohmann::json::parse(read_text(args.render));
+      check_saved_run(saved, args.render);
+      const std::string md = bench::markdown_report(saved);
+      if (!args.markdown.empty()) write_file_atomically(args.markdown, md);
+      std::fputs(md.c_str(), stdout);
+    } catch (const nlohmann::json::exception& e) {
+      fail(ErrorKind::Input, args.render + " is not a run saved by aiw_bench --json (" + e.what() + ")");
+    }
+    return 0;
+  }
   auto say = [&](const std::string& line) {
     if (!args.quiet) std::fprintf(stderr, "aiw_bench: %s\n", line.c_str());
   };

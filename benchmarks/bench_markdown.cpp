@@ -79,7 +79,7 @@ std::string markdown_report(const nlohmann::json& doc) {
       << r["bones"].get<long>() << " | " << secs(r, "voxelize skin") << " | " << secs(r, "voxelize anatomy") << " | "
       << fmt("%.3f", other_stages(r)) << " | " << secs(r, "anatomic distance") << " | " << secs(r, "weights") << " | "
       << secs(r, "bind total") << " | " << fmt("%.0f%%", 100 * r["bind_total"]["spread"].get<double>()) << " | "
-      << fmt("%.2f", 1e3 * stage_median(r, "LBS")) << " |\n";
+      << fmt("%.3f", 1e3 * stage_median(r, "LBS")) << " |\n";
   }
 
   bool any_ratio = false;

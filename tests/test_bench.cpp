@@ -34,6 +34,12 @@ TEST_CASE("aiw_bench times every stage on both paths and writes matching JSON an
   const nlohmann::json doc = nlohmann::json::parse(read_file(dir / "b.json"));
   const std::string md = read_file(dir / "b.md");
   CHECK(r.output.find(md) != std::string::npos);  // stdout carries the same markdown
+  // a saved run re-renders to the same markdown
+  const CommandResult again = run_bench("--render " + shell_quote((dir / "b.json").string()) + " --markdown " +
+                                        shell_quote((dir / "again.md").string()));
+  INFO(again.output);
+  CHECK(again.exit_code == 0);
+  CHECK(read_file(dir / "again.md") == md);
   for (const char* section : {"## Stage times", "## The anatomic distance stage", "## Peak memory", "## Scaling"})
     CHECK(md.find(section) != std::string::npos);
 
@@ -127,6 +133,9 @@ TEST_CASE("aiw_bench rejects bad usage and bad input with a clear error and writ
       {"--json " + json + " " + model + " --anatomy x.json", 2, "must come before the model"},
       {"--json " + json, 2, "name at least one model"},
       {"--json " + json + " --device cpu " + shell_quote((dir / "missing.glb").string()), 3, "missing.glb"},
+      {"--render " + model, 3, "is not a run saved by aiw_bench --json"},
+      {"--render " + shell_quote(data_path("rigged/khronos-Fox/metadata.json").string()), 3, "has no \"meta\""},
+      {"--render x.json " + model, 2, "takes no models"},
       {"--json " + shell_quote((dir / "no/such/dir/b.json").string()) + " --device cpu " + model, 5, "does not exist"},
   };
   for (const Case& c : cases) {
