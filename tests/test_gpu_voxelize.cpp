@@ -294,6 +294,10 @@ TEST_CASE("gpu voxelize: occupancies on windows that stick out of, miss or fill 
   for (const TriMesh& m : meshes) {
     const auto gpu = voxelize_occupancy_gpu(*ctx, g, m);
     REQUIRE(differing_voxels(g, gpu, voxelize_occupancy(g, m)) == 0);
+    const WindowOccupancy wg = voxelize_occupancy_window_gpu(*ctx, g, m), wc = voxelize_occupancy_window(g, m);
+    CHECK(wg.first == wc.first);
+    CHECK(wg.dims == wc.dims);
+    CHECK(wg.values == wc.values);
   }
   const auto all = voxelize_occupancy_gpu(*ctx, g, meshes[2]);
   CHECK(std::count(all.begin(), all.end(), uint8_t(1)) == g.count());

@@ -605,6 +605,14 @@ TEST_CASE("voxelize: occupancy on the mesh's window equals the whole grid's, bit
     missed += w.empty();
     INFO("trial " << trial);
     REQUIRE(voxelize_occupancy(g, m) == whole_grid_occupancy(g, m));
+    // the window form visits exactly the occupied voxels, in increasing order
+    const WindowOccupancy occ = voxelize_occupancy_window(g, m);
+    std::vector<int64_t> visited, expected;
+    occ.for_each_occupied(g, [&](int64_t i) { visited.push_back(i); });
+    const auto whole = whole_grid_occupancy(g, m);
+    for (size_t i = 0; i < whole.size(); ++i)
+      if (whole[i]) expected.push_back(int64_t(i));
+    REQUIRE(visited == expected);
   }
   // the trials covered small windows, windows clipped by the grid, and meshes that miss it
   CHECK(windowed > 20);

@@ -99,27 +99,32 @@ GridWindow mesh_window(const GridSpec& grid, const std::vector<LatticeTriangle>&
   return w;
 }
 
-std::vector<uint8_t> scatter_window(const GridSpec& grid, const GridWindow& w, const std::vector<uint8_t>& values) {
+std::vector<uint8_t> WindowOccupancy::whole(const GridSpec& grid) const {
   std::vector<uint8_t> out(size_t(grid.count()), 0);
-  if (w.empty()) return out;
-  if (values.size() != size_t(w.grid.count())) fail(ErrorKind::Internal, "scatter_window: values do not fit the window");
-  const glm::ivec3 d = w.grid.dims;
-  for (int z = 0; z < d.z; ++z)
-    for (int y = 0; y < d.y; ++y) {
-      const uint8_t* row = &values[size_t(w.grid.index(0, y, z))];
-      std::copy(row, row + d.x, &out[size_t(grid.index(w.first.x, w.first.y + y, w.first.z + z))]);
+  if (size_t(dims.x) * size_t(dims.y) * size_t(dims.z) != values.size())
+    fail(ErrorKind::Internal, "WindowOccupancy: the values do not fill the window");
+  for (int z = 0; z < dims.z; ++z)
+    for (int y = 0; y < dims.y; ++y) {
+      const uint8_t* row = &values[size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z))];
+      std::copy(row, row + dims.x, &out[size_t(grid.index(first.x, first.y + y, first.z + z))]);
     }
   return out;
 }
 
-std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh) {
+WindowOccupancy voxelize_occupancy_window(const GridSpec& grid, const TriMesh& mesh) {
   const GridWindow w = mesh_window(grid, snap_triangles(grid, mesh));
-  if (w.empty()) return std::vector<uint8_t>(size_t(grid.count()), 0);
-  std::vector<uint8_t> occupied;
-  mark_boundary(w.grid, w.triangles, occupied);
+  WindowOccupancy out;
+  if (w.empty()) return out;
+  out.first = w.first;
+  out.dims = w.grid.dims;
+  mark_boundary(w.grid, w.triangles, out.values);
   const std::vector<uint8_t> votes = interior_votes(w.grid, w.triangles);
-  for (size_t i = 0; i < occupied.size(); ++i) occupied[i] = (occupied[i] || interior_by_votes(votes[i])) ? 1 : 0;
-  return scatter_window(grid, w, occupied);
+  for (size_t i = 0; i < out.values.size(); ++i) out.values[i] = (out.values[i] || interior_by_votes(votes[i])) ? 1 : 0;
+  return out;
+}
+
+std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh) {
+  return voxelize_occupancy_window(grid, mesh).whole(grid);
 }
 
 }  // namespace aiw

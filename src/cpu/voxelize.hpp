@@ -111,10 +111,33 @@ constexpr bool interior_by_votes(uint8_t votes) { return votes >= 2; }
 std::vector<VoxelClass> voxelize_skin(const GridSpec& grid, const TriMesh& skin,
                                       const std::function<void(double)>& progress = {});
 
+// An occupancy kept on its mesh's window of the grid (see mesh_window below) rather than the whole
+// grid: what a bind with many small bone and muscle meshes on a large grid needs.
+struct WindowOccupancy {
+  glm::ivec3 first{0};          // the window's voxel (0, 0, 0) in the whole grid
+  glm::ivec3 dims{0};           // 0 when the mesh misses the grid (nothing is occupied)
+  std::vector<uint8_t> values;  // 1 where occupied, per window voxel, x fastest
+
+  // f(whole-grid linear index) for every occupied voxel, in increasing index order.
+  template <class F>
+  void for_each_occupied(const GridSpec& grid, F&& f) const {
+    size_t k = 0;
+    for (int z = 0; z < dims.z; ++z)
+      for (int y = 0; y < dims.y; ++y) {
+        const int64_t row = grid.index(first.x, first.y + y, first.z + z);
+        for (int x = 0; x < dims.x; ++x, ++k)
+          if (values[k]) f(row + x);
+      }
+  }
+  // The whole grid's array: the window's values in place, zeros elsewhere.
+  std::vector<uint8_t> whole(const GridSpec& grid) const;
+};
+
 // Occupancy of a closed (or nearly closed) mesh such as a bone or a muscle on the skin's grid:
-// 1 where the mesh would classify the voxel Boundary or Interior, else 0. Size grid.count().
-// Computed on the mesh's window (mesh_window) and scattered: the same result as on the whole grid,
-// at the cost of the mesh's own bounding box.
+// 1 where the mesh would classify the voxel Boundary or Interior, else 0. Computed on the mesh's
+// window only, with exactly the whole grid's result there (zeros outside it).
+WindowOccupancy voxelize_occupancy_window(const GridSpec& grid, const TriMesh& mesh);
+// The same as a whole-grid array (size grid.count()).
 std::vector<uint8_t> voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh);
 
 // The part of `grid` that lattice triangles can affect: every voxel whose box one touches (their
@@ -130,7 +153,5 @@ struct GridWindow {
   bool empty() const { return grid.count() == 0; }
 };
 GridWindow mesh_window(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles);
-// The whole grid's array of per-voxel values: the window's `values` in place, zeros elsewhere.
-std::vector<uint8_t> scatter_window(const GridSpec& grid, const GridWindow& window, const std::vector<uint8_t>& values);
 
 }  // namespace aiw

@@ -362,18 +362,28 @@ std::vector<uint8_t> detail::voxelize_gpu(VulkanContext& ctx, const GridSpec& gr
   GpuVoxelizeStats local;
   GpuVoxelizeStats& st = stats ? *stats : local;
   st = {};
-  std::vector<LatticeTriangle> tris = snap_triangles(grid, mesh);
-  std::vector<uint8_t> result;
-  if (!occupancy) {
-    result = voxelize_lattice(ctx, grid, tris, false, tuning, st);
-  } else {
-    // An occupancy only on the mesh's window of the grid (as the CPU's voxelize_occupancy), scattered.
-    const GridWindow w = mesh_window(grid, tris);
-    result = w.empty() ? std::vector<uint8_t>(size_t(grid.count()), 0)
-                       : scatter_window(grid, w, voxelize_lattice(ctx, w.grid, w.triangles, true, tuning, st));
-  }
+  if (occupancy) return detail::voxelize_occupancy_window_gpu(ctx, grid, mesh, tuning, &st).whole(grid);
+  std::vector<uint8_t> result = voxelize_lattice(ctx, grid, snap_triangles(grid, mesh), false, tuning, st);
   st.wall_ms = ms_since(t0);
   return result;
+}
+
+WindowOccupancy detail::voxelize_occupancy_window_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
+                                                      const GpuVoxelizeTuning& tuning, GpuVoxelizeStats* stats) {
+  // Only the mesh's window of the grid, as the CPU's voxelize_occupancy_window.
+  const auto t0 = std::chrono::steady_clock::now();
+  GpuVoxelizeStats local;
+  GpuVoxelizeStats& st = stats ? *stats : local;
+  st = {};
+  const GridWindow w = mesh_window(grid, snap_triangles(grid, mesh));
+  WindowOccupancy out;
+  if (!w.empty()) {
+    out.first = w.first;
+    out.dims = w.grid.dims;
+    out.values = voxelize_lattice(ctx, w.grid, w.triangles, true, tuning, st);
+  }
+  st.wall_ms = ms_since(t0);
+  return out;
 }
 
 std::string GpuVoxelizeStats::summary() const {
@@ -392,9 +402,14 @@ std::vector<VoxelClass> voxelize_skin_gpu(VulkanContext& ctx, const GridSpec& gr
   return classes;
 }
 
+WindowOccupancy voxelize_occupancy_window_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
+                                              GpuVoxelizeStats* stats) {
+  return detail::voxelize_occupancy_window_gpu(ctx, grid, mesh, {}, stats);
+}
+
 std::vector<uint8_t> voxelize_occupancy_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
                                             GpuVoxelizeStats* stats) {
-  return detail::voxelize_gpu(ctx, grid, mesh, true, {}, stats);
+  return voxelize_occupancy_window_gpu(ctx, grid, mesh, stats).whole(grid);
 }
 
 }  // namespace aiw

@@ -30,6 +30,7 @@
 
 #include "core/grid.hpp"
 #include "core/mesh.hpp"
+#include "cpu/voxelize.hpp"
 #include "gpu/vk_context.hpp"
 
 namespace aiw {
@@ -49,7 +50,11 @@ struct GpuVoxelizeStats {
 std::vector<VoxelClass> voxelize_skin_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& skin,
                                           GpuVoxelizeStats* stats = nullptr);
 
-// Same result as voxelize_occupancy, bit for bit, computed on the Vulkan device.
+// Same result as voxelize_occupancy_window (the same window, the same values), computed on the Vulkan
+// device over the window only.
+WindowOccupancy voxelize_occupancy_window_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
+                                              GpuVoxelizeStats* stats = nullptr);
+// Same result as voxelize_occupancy, bit for bit (the window's occupancy as a whole-grid array).
 std::vector<uint8_t> voxelize_occupancy_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
                                             GpuVoxelizeStats* stats = nullptr);
 
@@ -60,9 +65,13 @@ struct GpuVoxelizeTuning {
   uint64_t band_bytes = 0;   // most bytes of one band's int32 delta grid
   uint64_t batch_items = 0;  // most invocations per dispatch (an entry larger than this gets its own)
 };
-// The voxelization behind both entry points: VoxelClass bytes, or occupancy when `occupancy`.
+// The voxelization behind the entry points: VoxelClass bytes, or occupancy when `occupancy`, as a
+// whole-grid array.
 std::vector<uint8_t> voxelize_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh, bool occupancy,
                                   const GpuVoxelizeTuning& tuning, GpuVoxelizeStats* stats = nullptr);
+// The occupancy on the mesh's window, with tuning.
+WindowOccupancy voxelize_occupancy_window_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& mesh,
+                                              const GpuVoxelizeTuning& tuning, GpuVoxelizeStats* stats = nullptr);
 }  // namespace detail
 
 namespace shaders {

@@ -144,14 +144,20 @@ std::vector<VoxelClass> skin_voxels(const GridSpec& grid, const TriMesh& mesh, c
   return cls;
 }
 
-// The occupancy of a bone or muscle mesh on the chosen path; `what` names it in errors.
-std::vector<uint8_t> occupancy_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
-                                      const std::string& what, double& device_ms) {
-  if (!opt.gpu) return voxelize_occupancy(grid, mesh);
+// The occupancy of a bone or muscle mesh on its window of the grid, on the chosen path; `what` names
+// it in errors.
+WindowOccupancy occupancy_voxels(const GridSpec& grid, const TriMesh& mesh, const BindOptions& opt,
+                                 const std::string& what, double& device_ms) {
+  if (!opt.gpu) return voxelize_occupancy_window(grid, mesh);
   GpuVoxelizeStats st;
-  std::vector<uint8_t> occ = voxelize_occupancy_gpu(*opt.gpu, grid, mesh, &st);
+  WindowOccupancy occ = voxelize_occupancy_window_gpu(*opt.gpu, grid, mesh, &st);
   device_ms += st.device_ms;
-  if (opt.verify) verify_grid(grid, occ, voxelize_occupancy(grid, mesh), what);
+  if (opt.verify) {
+    const WindowOccupancy cpu = voxelize_occupancy_window(grid, mesh);
+    if (occ.first != cpu.first || occ.dims != cpu.dims)
+      fail(ErrorKind::Internal, "--verify: the GPU and CPU voxelizations of " + what + " cover different windows");
+    verify_grid(GridSpec{grid.origin, grid.width, occ.dims}, occ.values, cpu.values, what + " (window-relative voxel)");
+  }
   return occ;
 }
 
@@ -210,7 +216,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
 
   // Stage: anatomy labels (muscles as bit masks, bones as occupancies).
   std::vector<uint64_t> muscle_masks;
-  std::vector<std::vector<uint8_t>> bone_occupancy;  // per anatomy bone of this skin
+  std::vector<WindowOccupancy> bone_occupancy;        // per anatomy bone of this skin
   std::vector<int> anatomy_bones;                     // anatomy bone indices used by this skin
   if (anatomy) {
     progress.stage(skin_label + ": voxelize anatomy");
@@ -226,10 +232,11 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
       if (!inside_grid(grid, mu.mesh))
         fail(ErrorKind::Input, anatomy->path + ": muscle '" + mu.name + "' (" + mu.source +
                                    ") reaches outside the skin's bounding box; check the manifest's units and transform");
-      const std::vector<uint8_t> occ = occupancy_voxels(grid, mu.mesh, opt, "muscle '" + mu.name + "'", anatomy_device_ms);
+      const WindowOccupancy occ = occupancy_voxels(grid, mu.mesh, opt, "muscle '" + mu.name + "'", anatomy_device_ms);
       size_t n = 0;
-      for (size_t i = 0; i < occ.size(); ++i)
-        if (occ[i] && cls[i] != VoxelClass::Exterior) muscle_masks[i] |= uint64_t(1) << m, ++n;
+      occ.for_each_occupied(grid, [&](int64_t i) {
+        if (cls[size_t(i)] != VoxelClass::Exterior) muscle_masks[size_t(i)] |= uint64_t(1) << m, ++n;
+      });
       mus.push_back({{"name", mu.name}, {"voxels", n}});
       progress.update(double(m + 1) / double(anatomy->muscles.size() + anatomy_bones.size()));
     }
@@ -240,8 +247,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, int skin_index, const Anatomy*
                                    ") lies outside the skin's bounding box; check the manifest's units and transform");
       bone_occupancy.push_back(occupancy_voxels(grid, bo.mesh, opt, "bone '" + bo.name + "'", anatomy_device_ms));
       size_t total = 0, inside = 0;
-      for (size_t i = 0; i < cls.size(); ++i)
-        if (bone_occupancy.back()[i]) ++total, inside += cls[i] != VoxelClass::Exterior;
+      bone_occupancy.back().for_each_occupied(grid, [&](int64_t i) { ++total, inside += cls[size_t(i)] != VoxelClass::Exterior; });
       if (total == 0 || 2 * inside < total)
         fail(ErrorKind::Input, anatomy->path + ": bone '" + bo.name + "' (" + bo.source + ") lies outside the skin (" +
                                    std::to_string(inside) + " of its " + std::to_string(total) +

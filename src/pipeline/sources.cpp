@@ -27,10 +27,11 @@ std::vector<uint32_t> segment_sources(const TraversalGraph& g, const std::vector
   return out;
 }
 
-std::vector<uint32_t> occupancy_sources(const TraversalGraph& g, const std::vector<uint8_t>& occupancy) {
+std::vector<uint32_t> occupancy_sources(const TraversalGraph& g, const WindowOccupancy& occupancy) {
   std::vector<uint32_t> out;
-  for (size_t i = 0; i < occupancy.size(); ++i)
-    if (occupancy[i] && g.compact_of_voxel[i] >= 0) out.push_back(uint32_t(g.compact_of_voxel[i]));
+  occupancy.for_each_occupied(g.spec, [&](int64_t i) {
+    if (g.compact_of_voxel[size_t(i)] >= 0) out.push_back(uint32_t(g.compact_of_voxel[size_t(i)]));
+  });
   return out;
 }
 

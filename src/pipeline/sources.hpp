@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cpu/anatomic_distance.hpp"
+#include "cpu/voxelize.hpp"
 #include "rig/bones.hpp"
 
 namespace aiw {
@@ -13,7 +14,7 @@ namespace aiw {
 // Compact indices (sorted, unique) of the traversable voxels the segments cross.
 std::vector<uint32_t> segment_sources(const TraversalGraph& graph, const std::vector<Segment>& segments);
 
-// Compact indices (sorted, unique) of the traversable voxels where occupancy[voxel] != 0.
-std::vector<uint32_t> occupancy_sources(const TraversalGraph& graph, const std::vector<uint8_t>& occupancy);
+// Compact indices (sorted, unique) of the traversable voxels that `occupancy` (on graph.spec) occupies.
+std::vector<uint32_t> occupancy_sources(const TraversalGraph& graph, const WindowOccupancy& occupancy);
 
 }  // namespace aiw
