@@ -115,6 +115,10 @@ std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p) {
   for (uint64_t k = 0; queued > 0; ++k) {
     current.swap(bucket[k % nbuckets]);
     queued -= current.size();
+    // Every voxel of bucket k is final (a step costs at least one bucket), so their order is free:
+    // in memory order they touch the grid and the per-voxel arrays far more locally than in the
+    // order they were reached (a wavefront spread over the whole grid).
+    std::sort(current.begin(), current.end());
     for (uint32_t u : current) {
       if (settled[u] || dist[u] / kDistanceUnits != k) continue;  // stale entry
       settled[u] = 1;
