@@ -61,7 +61,10 @@ endforeach()
 add_custom_target(aiw_shaders DEPENDS ${AIW_SHADER_HEADERS})
 add_dependencies(aiw_lib aiw_shaders)
 target_include_directories(aiw_lib PRIVATE ${CMAKE_BINARY_DIR})  # "shaders/<name>.h"
-target_link_libraries(aiw_lib PUBLIC Vulkan::Vulkan)
+# The Vulkan loader is opened at run time (src/gpu/vk_api.cpp), not linked: aiw starts, and binds on
+# the CPU, on a machine without libvulkan.so.1. Only the headers are needed to build.
+target_link_libraries(aiw_lib PUBLIC Vulkan::Headers ${CMAKE_DL_LIBS})
+target_compile_definitions(aiw_lib PUBLIC VK_NO_PROTOTYPES)
 # ---- end of the Vulkan block ------------------------------------------------------------------------
 
 file(GLOB AIW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)

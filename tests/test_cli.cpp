@@ -209,3 +209,29 @@ TEST_CASE("cli: a grid too large for the device fails at once, naming what it ne
   CHECK(r.output.find("largest resolution that fits is") != std::string::npos);
   CHECK(!fs::exists(out));
 }
+
+TEST_CASE("cli: without a Vulkan loader aiw binds on the CPU, and says why the device commands cannot run",
+          "[cli]") {
+  // aiw opens the loader at run time (src/gpu/vk_api.hpp); AIW_VULKAN_LIBRARY names one that is not there.
+  const std::string env = "AIW_VULKAN_LIBRARY=/nonexistent/libvulkan.so.1 ";
+  const fs::path out = scratch("no-loader") / "out.glb";
+  const auto aiw = [&](const std::string& args) { return aiw::test::run_command(env + AIW_EXE + " " + args); };
+  const auto r = aiw("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out.string());
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("using the CPU reference") != std::string::npos);
+  CHECK(r.output.find("apt-get install libvulkan1") != std::string::npos);
+  CHECK(fs::exists(out));
+  const fs::path out2 = scratch("no-loader") / "gpu.glb";
+  const auto g = aiw("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out2.string() + " --device gpu");
+  INFO(g.output);
+  CHECK(g.exit_code == 6);
+  CHECK(g.output.find("/nonexistent/libvulkan.so.1 cannot be opened") != std::string::npos);
+  CHECK_FALSE(fs::exists(out2));
+  const fs::path png = scratch("no-loader") / "preview.png";
+  const auto p = aiw("preview " + out.string() + " -o " + png.string());
+  INFO(p.output);
+  CHECK(p.exit_code == 6);
+  CHECK(p.output.find("libvulkan1") != std::string::npos);
+  CHECK_FALSE(fs::exists(png));
+}

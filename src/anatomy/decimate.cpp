@@ -107,7 +107,7 @@ TriMesh decimate_quadric(const TriMesh& input, size_t target) {
     if (locked[a] || locked[b]) return;
     Quadric q = Q[a];
     q += Q[b];
-    glm::dvec3 p;
+    glm::dvec3 p = 0.5 * (pos[a] + pos[b]);  // kept if every candidate evaluates to NaN
     if (!q.optimum(p, scale) || glm::length(p - 0.5 * (pos[a] + pos[b])) > 2 * glm::length(pos[a] - pos[b])) {
       const glm::dvec3 options[3] = {pos[a], pos[b], 0.5 * (pos[a] + pos[b])};
       double best = INFINITY;

@@ -120,6 +120,8 @@ std::string DeviceInfo::summary() const {
 
 VulkanContext::VulkanContext(const ContextOptions& options) : force_staging_(options.force_staging) {
   try {
+    std::string no_loader;
+    if (!load_vulkan_loader(&no_loader)) fail(ErrorKind::Device, no_loader);
     const bool validation = options.validation;
     std::vector<const char*> layers, extensions;
     if (validation) {
@@ -166,6 +168,7 @@ VulkanContext::VulkanContext(const ContextOptions& options) : force_staging_(opt
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
       fail(ErrorKind::Device, "no Vulkan driver could be loaded (" + vk_result_name(r) + "); " + vulkan_install_hint());
     AIW_VK_CHECK(r);
+    load_vulkan_instance_commands(instance_);
     if (validation) {
       auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
           vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));

@@ -15,7 +15,7 @@
 // timestamp() records a GPU timestamp (read after submit_and_wait). Descriptor sets come from
 // pools the recorder owns and are recycled after each submit.
 #pragma once
-#include <vulkan/vulkan.h>
+#include "gpu/vk_api.hpp"
 
 #include <cstdint>
 #include <initializer_list>

@@ -7,7 +7,7 @@
 // two-sided; depth test on (less), no culling (real skins mix windings). R8G8B8A8_UNORM colour, D32 depth.
 // Needs a queue with graphics (lavapipe's only queue has it); otherwise throws Error(Device).
 #pragma once
-#include <vulkan/vulkan.h>
+#include "gpu/vk_api.hpp"
 
 #include <cstdint>
 #include <glm/glm.hpp>
