@@ -1,34 +1,41 @@
 #include "pipeline/sampling.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace aiw {
 
 std::vector<uint32_t> connected_components(const TraversalGraph& g, int neighbors, uint32_t& count) {
-  const auto& offs = neighbor_offsets(neighbors);
-  std::vector<uint32_t> label(g.size(), UINT32_MAX);
-  std::vector<uint32_t> stack;
-  count = 0;
-  for (uint32_t s = 0; s < g.size(); ++s) {
-    if (label[s] != UINT32_MAX) continue;
-    label[s] = count;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const uint32_t u = stack.back();
-      stack.pop_back();
-      const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[u]);
-      for (const auto& o : offs) {
-        const glm::ivec3 n = c + o.offset;
-        if (!g.spec.contains(n)) continue;
-        const int32_t v = g.compact_of_voxel[g.spec.index(n.x, n.y, n.z)];
-        if (v >= 0 && label[v] == UINT32_MAX) {
-          label[v] = count;
-          stack.push_back(uint32_t(v));
-        }
-      }
+  // Union-find over one pass in memory order, each voxel joined to its neighbours that come before it
+  // (half of them): sequential access, where a flood fill jumps about the grid. Every set's root is
+  // its smallest compact index (the larger root always goes under the smaller), so numbering roots
+  // in index order gives components in the order of their first voxel.
+  std::vector<uint32_t> parent(g.size());
+  for (uint32_t u = 0; u < parent.size(); ++u) parent[u] = u;
+  auto find = [&parent](uint32_t u) {
+    while (parent[u] != u) u = parent[u] = parent[parent[u]];  // path halving
+    return u;
+  };
+  std::vector<glm::ivec3> before;  // the neighbour offsets with a smaller grid index
+  for (const auto& o : neighbor_offsets(neighbors))
+    if (g.spec.index(o.offset.x, o.offset.y, o.offset.z) < 0) before.push_back(o.offset);
+  for (uint32_t u = 0; u < g.size(); ++u) {
+    const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[u]);
+    for (const glm::ivec3& o : before) {
+      const glm::ivec3 n = c + o;
+      if (!g.spec.contains(n)) continue;
+      const int32_t v = g.compact_of_voxel[g.spec.index(n.x, n.y, n.z)];
+      if (v < 0) continue;
+      const uint32_t a = find(u), b = find(uint32_t(v));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
-    ++count;
+  }
+  std::vector<uint32_t> label(g.size());
+  count = 0;
+  for (uint32_t u = 0; u < g.size(); ++u) {
+    const uint32_t r = find(u);
+    label[u] = r == u ? count++ : label[r];  // r <= u, so label[r] is already set
   }
   return label;
 }
