@@ -72,6 +72,8 @@ TEST_CASE("anatomic distance: Dijkstra equals brute force on random grids with r
       const auto slow = brute_force(p);
       INFO("trial " << trial << " neighbors " << neighbors);
       REQUIRE(fast == slow);
+      p.sort_buckets_from_voxels = 0;  // the large-grid order of each bucket: the same field
+      REQUIRE(anatomic_distance_dijkstra(p) == slow);
     }
   }
 }

@@ -111,14 +111,18 @@ std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p) {
     if (s >= g.size()) fail(ErrorKind::Internal, "source voxel index out of range");
     if (dist[s] != 0) dist[s] = 0, bucket[0].push_back(s), ++queued;
   }
+  // Every voxel of bucket k is final (a step costs at least one bucket), so their order is free. On a
+  // large grid, visiting them in memory order touches the dense index and the per-voxel arrays far
+  // more locally than the order they were reached in (a wavefront spread over the whole grid).
+  // Measured on the 2-core EPYC (benchmarks/RESULTS.md): CesiumMan at 1024 (174 M grid voxels) 44 ->
+  // 35 s; within noise from 5 M to 75 M voxels; 10-20 % slower at 256 (3 M), where the arrays fit the
+  // cache and the sort is pure cost. So by default only from 2^24 grid voxels (64 MiB of dense index) up.
+  const bool sort_buckets = g.spec.count() >= p.sort_buckets_from_voxels;
   std::vector<uint32_t> current;
   for (uint64_t k = 0; queued > 0; ++k) {
     current.swap(bucket[k % nbuckets]);
     queued -= current.size();
-    // Every voxel of bucket k is final (a step costs at least one bucket), so their order is free:
-    // in memory order they touch the grid and the per-voxel arrays far more locally than in the
-    // order they were reached (a wavefront spread over the whole grid).
-    std::sort(current.begin(), current.end());
+    if (sort_buckets) std::sort(current.begin(), current.end());
     for (uint32_t u : current) {
       if (settled[u] || dist[u] / kDistanceUnits != k) continue;  // stale entry
       settled[u] = 1;

@@ -62,6 +62,9 @@ struct DistanceProblem {
   int neighbors = 26;                                // 26 or 6
   std::vector<std::array<uint32_t, 3>> class_costs;  // per muscle class (see class_step_costs)
   std::vector<uint32_t> sources;                     // compact indices, distance 0
+  // Grids of at least this many voxels visit each bucket of the queue in memory order (faster on large
+  // grids, the same result: see anatomic_distance.cpp). Tests lower it to cover that path.
+  int64_t sort_buckets_from_voxels = int64_t(1) << 24;
 };
 
 // Dijkstra (bucket queue, exact) over the traversal graph: per compact voxel, the cheapest path length from any

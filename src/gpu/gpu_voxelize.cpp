@@ -221,10 +221,10 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-// Runs the whole voxelization and returns one byte per voxel: VoxelClass (mode 0) or occupancy (1).
 namespace {
 
-// The kernels on `grid` for triangles already on its lattice; fills st except wall_ms.
+// The whole voxelization on `grid` for triangles already on its lattice: one byte per voxel,
+// VoxelClass (mode 0) or occupancy (mode 1). Fills st except wall_ms.
 std::vector<uint8_t> voxelize_lattice(VulkanContext& ctx, const GridSpec& grid, const std::vector<LatticeTriangle>& tris,
                                       bool occupancy, const detail::GpuVoxelizeTuning& tuning, GpuVoxelizeStats& st) {
   const uint32_t mode = occupancy ? 1 : 0;
