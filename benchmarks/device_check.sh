@@ -3,8 +3,9 @@
 # cmake and ninja but no network and none of aiw's libraries. Prepare first, here, with
 # benchmarks/device_prepare.sh (packages into .device/debs), then on the device machine:
 #     bash benchmarks/device_check.sh          (with the device tool: carry [".device"])
-# It unpacks the packages under /tmp/aiw-root (never into /), builds aiw_bench there, prints the
-# Vulkan devices it sees and runs aiw_bench on both paths:
+# It unpacks the packages under /tmp/aiw-root (never into /), uses the aiw_bench that
+# device_prepare.sh built (or builds it there when that one cannot run or is of another commit) and
+# runs aiw_bench on both paths:
 #   1. CesiumMan and Fox (GVB) at 256, 384, 768 and 1024  -> $OUT/bench.md, $OUT/bench.json
 #   2. the shoulder with its anatomy (AIW) at 256 and 512 -> $OUT/bench-aiw.md, $OUT/bench-aiw.json
 # plus $OUT/device.txt (aiw version, Vulkan devices) and $OUT/log.txt ($OUT defaults to ./out). Each
@@ -36,11 +37,21 @@ for nv in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json /usr/share/vulkan
 done
 echo "device_check: VK_DRIVER_FILES=${VK_DRIVER_FILES:-<loader default>}"
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv 2>/dev/null || true
-build=/tmp/aiw-device-build
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAIW_BUILD_TESTS=OFF $prefix
-cmake --build "$build" --target aiw_bench aiw -j "$(nproc)"
+# The binaries device_prepare.sh built, when they run on this machine and were built from these very
+# sources (benchmarks/source_hash.sh); else build (AIW_DEVICE_CHECK_BUILD=1 forces the build).
+bin="$here/.device/bin"
+if [ "${AIW_DEVICE_CHECK_BUILD:-0}" != "1" ] && [ -x "$bin/aiw_bench" ] \
+   && [ "$(cat "$bin/SOURCES" 2>/dev/null)" = "$(bash "$here/benchmarks/source_hash.sh")" ] \
+   && "$bin/aiw_bench" --help >/dev/null 2>&1 && "$bin/aiw" --version >/dev/null 2>&1; then
+  build="$bin"
+  echo "device_check: using the binaries device_prepare.sh built from these sources"
+else
+  build=/tmp/aiw-device-build
+  cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAIW_BUILD_TESTS=OFF $prefix
+  cmake --build "$build" --target aiw_bench aiw -j "$(nproc)"
+  echo "device_check: built in $(( $(date +%s) - start )) s"
+fi
 "$build/aiw" --version | tee "$out/device.txt"
-echo "device_check: built in $(( $(date +%s) - start )) s"
 runs="${AIW_DEVICE_CHECK_RUNS:-3}"
 "$build/aiw_bench" --runs "$runs" --resolutions "${AIW_DEVICE_CHECK_RES:-256,384,768,1024}" --device both \
   --json "$out/bench.json" --markdown "$out/bench.md" \
