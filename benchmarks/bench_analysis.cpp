@@ -78,4 +78,39 @@ nlohmann::json slopes(const nlohmann::json& rows) {
   return out;
 }
 
+nlohmann::json compare_runs(const nlohmann::json& before, const nlohmann::json& after) {
+  auto key = [](const nlohmann::json& r) {
+    return std::make_tuple(r["model"].get<std::string>(), r["mode"].get<std::string>(), r["resolution"].get<int>(),
+                           r["path"].get<std::string>());
+  };
+  auto label = [](const nlohmann::json& r) {
+    return r["model"].get<std::string>() + " " + r["mode"].get<std::string>() + " " +
+           std::to_string(r["resolution"].get<int>()) + " " + r["path"].get<std::string>();
+  };
+  std::map<std::tuple<std::string, std::string, int, std::string>, const nlohmann::json*> a, b;
+  for (const auto& r : before["rows"])
+    if (!r.contains("skipped")) a[key(r)] = &r;
+  for (const auto& r : after["rows"])
+    if (!r.contains("skipped")) b[key(r)] = &r;
+  nlohmann::json out = {{"before", before["meta"]}, {"after", after["meta"]}, {"cases", nlohmann::json::array()},
+                        {"only_before", nlohmann::json::array()}, {"only_after", nlohmann::json::array()}};
+  for (const auto& [k, ra] : a) {
+    const auto it = b.find(k);
+    if (it == b.end()) {
+      out["only_before"].push_back(label(*ra));
+      continue;
+    }
+    nlohmann::json c = {{"model", std::get<0>(k)}, {"mode", std::get<1>(k)}, {"resolution", std::get<2>(k)},
+                        {"path", std::get<3>(k)}, {"stages", nlohmann::json::object()}};
+    for (const auto& st : compared_stages()) {
+      const double x = stage_median(*ra, st), y = stage_median(*it->second, st);
+      if (x > 0 && y > 0) c["stages"][st] = {{"before_s", x}, {"after_s", y}, {"speedup", x / y}};
+    }
+    out["cases"].push_back(c);
+  }
+  for (const auto& [k, rb] : b)
+    if (!a.count(k)) out["only_after"].push_back(label(*rb));
+  return out;
+}
+
 }  // namespace aiw::bench

@@ -20,6 +20,12 @@ void add_ratios(nlohmann::json& rows);
 // has the voxels' slope (~3); voxels x path length would be ~4.
 nlohmann::json slopes(const nlohmann::json& rows);
 
+// Two saved runs side by side, for every case (model, mode, resolution, path) that both ran:
+// {"before": meta, "after": meta, "cases": [{model, mode, resolution, path, "stages": {stage:
+// {"before_s", "after_s", "speedup"}}}], "only_before": [...], "only_after": [...]} (case labels).
+// speedup = before / after: above 1 the second run is faster.
+nlohmann::json compare_runs(const nlohmann::json& before, const nlohmann::json& after);
+
 // The median seconds of `stage` in a row ("bind total" included); -1 when the row lacks it.
 double stage_median(const nlohmann::json& row, const std::string& stage);
 

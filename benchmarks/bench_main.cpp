@@ -9,6 +9,7 @@
 // usage: aiw_bench [--runs N] [--resolutions 64,128,256,384] [--device cpu|gpu|both] [--threads T]
 //                  [--json FILE] [--markdown FILE] [-q] [--anatomy MANIFEST] MODEL [[--anatomy MANIFEST] MODEL]...
 //        aiw_bench --render RUN.json [--markdown FILE]      (the markdown of a saved run, re-rendered)
+//        aiw_bench --compare BEFORE.json AFTER.json [--json FILE] [--markdown FILE]   (two saved runs)
 // --anatomy applies to the MODEL that follows it. A Vulkan case whose grid does not fit the device
 // is listed as skipped (so 768 and 1024 run where the device has the memory). Exit codes as aiw's:
 // 2 bad usage, 3 bad input, 6 no Vulkan device (with --device gpu|both); no output file is written
@@ -45,6 +46,7 @@ const char* kUsage =
     "usage: aiw_bench [--runs N] [--resolutions 64,128,256,384] [--device cpu|gpu|both] [--threads T]\n"
     "                 [--json FILE] [--markdown FILE] [-q] [--anatomy MANIFEST] MODEL [[--anatomy MANIFEST] MODEL]...\n"
     "       aiw_bench --render RUN.json [--markdown FILE]   (re-render the markdown of a saved --json run)\n"
+    "       aiw_bench --compare BEFORE.json AFTER.json [--json FILE] [--markdown FILE]   (two saved runs, per stage)\n"
     "Times every stage of a bind on the CPU and/or the Vulkan device; --anatomy applies to the next MODEL.\n";
 
 struct Model {
@@ -55,6 +57,7 @@ struct Args {
   int runs = 3, threads = 0;
   std::vector<int> resolutions = {64, 128, 256, 384};
   std::string device = "both", json, markdown, render;
+  std::vector<std::string> compare;  // two saved runs
   bool quiet = false;
   std::vector<Model> models;
   std::string command;
@@ -104,6 +107,10 @@ Args parse(int argc, char** argv) {
     } else if (s == "--json") a.json = value();
     else if (s == "--markdown") a.markdown = value();
     else if (s == "--render") a.render = value();
+    else if (s == "--compare") {
+      a.compare.push_back(value());
+      a.compare.push_back(value());
+    }
     else if (s == "--anatomy") pending_anatomy = value();
     else if (s == "-q" || s == "--quiet") a.quiet = true;
     else if (s == "-h" || s == "--help") {
@@ -119,7 +126,9 @@ Args parse(int argc, char** argv) {
     fail(ErrorKind::Usage, "--anatomy " + pending_anatomy + " must come before the model it belongs to");
   if (!a.render.empty() && !a.models.empty())
     fail(ErrorKind::Usage, "--render re-renders a saved run; it takes no models");
-  if (a.models.empty() && a.render.empty()) fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
+  if (!a.compare.empty() && (!a.models.empty() || !a.render.empty()))
+    fail(ErrorKind::Usage, "--compare compares two saved runs; it takes no models and no --render");
+  if (a.models.empty() && a.render.empty() && a.compare.empty()) fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
   for (const std::string* out : {&a.json, &a.markdown}) {  // fail now, not after the whole benchmark
     if (out->empty()) continue;
     const std::filesystem::path dir = std::filesystem::absolute(*out).parent_path();
@@ -170,17 +179,27 @@ std::string utc_now() {
 
 int run(int argc, char** argv) {
   const Args args = parse(argc, argv);
-  if (!args.render.empty()) {
-    nlohmann::json saved;
+  auto load_saved = [](const std::string& path) {
     try {
-      saved = nlohmann::json::parse(read_text(args.render));
-      check_saved_run(saved, args.render);
-      const std::string md = bench::markdown_report(saved);
-      if (!args.markdown.empty()) write_file_atomically(args.markdown, md);
-      std::fputs(md.c_str(), stdout);
+      nlohmann::json saved = nlohmann::json::parse(read_text(path));
+      check_saved_run(saved, path);
+      return saved;
     } catch (const nlohmann::json::exception& e) {
-      fail(ErrorKind::Input, args.render + " is not a run saved by aiw_bench --json (" + e.what() + ")");
+      fail(ErrorKind::Input, path + " is not a run saved by aiw_bench --json (" + e.what() + ")");
     }
+  };
+  if (!args.render.empty()) {
+    const std::string md = bench::markdown_report(load_saved(args.render));
+    if (!args.markdown.empty()) write_file_atomically(args.markdown, md);
+    std::fputs(md.c_str(), stdout);
+    return 0;
+  }
+  if (!args.compare.empty()) {
+    const nlohmann::json c = bench::compare_runs(load_saved(args.compare[0]), load_saved(args.compare[1]));
+    const std::string md = bench::markdown_comparison(c);
+    if (!args.json.empty()) write_file_atomically(args.json, c.dump(2) + "\n");
+    if (!args.markdown.empty()) write_file_atomically(args.markdown, md);
+    std::fputs(md.c_str(), stdout);
     return 0;
   }
   auto say = [&](const std::string& line) {

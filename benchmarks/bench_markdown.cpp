@@ -189,4 +189,42 @@ std::string markdown_report(const nlohmann::json& doc) {
   return o.str();
 }
 
+std::string markdown_comparison(const nlohmann::json& c) {
+  std::ostringstream o;
+  o << "# aiw_bench: two runs compared (speedup = before ÷ after; above 1 the second run is faster)\n\n";
+  for (const char* side : {"before", "after"}) {
+    const auto& m = c[side];
+    o << "- " << side << ": " << m["date"].get<std::string>() << ", " << m["host"].get<std::string>() << ", "
+      << (m.contains("device") ? m["device"]["name"].get<std::string>() + " (" + m["device"]["driver"].get<std::string>() + ")"
+                               : std::string("no Vulkan device"))
+      << "; `" << m["command"].get<std::string>() << "`\n";
+  }
+  o << "\n| model | mode | res | path |";
+  for (const auto& s : compared_stages()) o << " " << s << " |";
+  o << "\n|---|---|---|---|";
+  for (size_t i = 0; i < compared_stages().size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& k : c["cases"]) {
+    o << "| " << k["model"].get<std::string>() << " | " << k["mode"].get<std::string>() << " | "
+      << k["resolution"].get<int>() << " | " << k["path"].get<std::string>() << " |";
+    for (const auto& s : compared_stages()) {
+      if (!k["stages"].contains(s)) {
+        o << " — |";
+        continue;
+      }
+      const auto& v = k["stages"][s];
+      o << " " << fmt("%.3f", v["before_s"].get<double>()) << " → " << fmt("%.3f", v["after_s"].get<double>()) << " ("
+        << fmt("%.2f", v["speedup"].get<double>()) << ") |";
+    }
+    o << "\n";
+  }
+  for (const char* side : {"only_before", "only_after"})
+    if (!c[side].empty()) {
+      o << "\nOnly in the " << (std::string(side) == "only_before" ? "first" : "second") << " run:";
+      for (const auto& l : c[side]) o << " " << l.get<std::string>() << ";";
+      o << "\n";
+    }
+  return o.str();
+}
+
 }  // namespace aiw::bench

@@ -10,4 +10,8 @@ namespace aiw::bench {
 
 std::string markdown_report(const nlohmann::json& doc);
 
+// The markdown of compare_runs (bench_analysis.hpp): both runs' machines, then per case and stage
+// "before → after (speedup)".
+std::string markdown_comparison(const nlohmann::json& comparison);
+
 }  // namespace aiw::bench

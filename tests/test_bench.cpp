@@ -40,6 +40,21 @@ TEST_CASE("aiw_bench times every stage on both paths and writes matching JSON an
   INFO(again.output);
   CHECK(again.exit_code == 0);
   CHECK(read_file(dir / "again.md") == md);
+  // a run compared with itself: every case in both, every speedup exactly 1
+  const CommandResult cmp = run_bench("--compare " + shell_quote((dir / "b.json").string()) + " " +
+                                      shell_quote((dir / "b.json").string()) + " --json " +
+                                      shell_quote((dir / "cmp.json").string()));
+  INFO(cmp.output);
+  REQUIRE(cmp.exit_code == 0);
+  CHECK(cmp.output.find("two runs compared") != std::string::npos);
+  const nlohmann::json c = nlohmann::json::parse(read_file(dir / "cmp.json"));
+  CHECK(c["cases"].size() == doc["rows"].size());
+  CHECK(c["only_before"].empty());
+  CHECK(c["only_after"].empty());
+  for (const auto& k : c["cases"]) {
+    CHECK(k["stages"].contains("anatomic distance"));
+    for (const auto& [stage, v] : k["stages"].items()) CHECK(v["speedup"].get<double>() == 1.0);
+  }
   for (const char* section : {"## Stage times", "## The anatomic distance stage", "## Peak memory", "## Scaling"})
     CHECK(md.find(section) != std::string::npos);
 
@@ -136,6 +151,9 @@ TEST_CASE("aiw_bench rejects bad usage and bad input with a clear error and writ
       {"--render " + model, 3, "is not a run saved by aiw_bench --json"},
       {"--render " + shell_quote(data_path("rigged/khronos-Fox/metadata.json").string()), 3, "has no \"meta\""},
       {"--render x.json " + model, 2, "takes no models"},
+      {"--compare " + json, 2, "--compare needs a value"},
+      {"--compare x.json y.json " + model, 2, "compares two saved runs"},
+      {"--compare " + model + " " + model, 3, "is not a run saved by aiw_bench --json"},
       {"--json " + shell_quote((dir / "no/such/dir/b.json").string()) + " --device cpu " + model, 5, "does not exist"},
   };
   for (const Case& c : cases) {
