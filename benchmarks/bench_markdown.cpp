@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "bench_analysis.hpp"
 
@@ -38,6 +39,14 @@ std::string label(const nlohmann::json& r) {
   return "| " + r["model"].get<std::string>() + " | " + r["mode"].get<std::string>() + " | " +
          std::to_string(r["resolution"].get<int>()) + " |";
 }
+// A table header: the given leading columns, then one column per compared stage, and the rule.
+std::string stage_table_header(const std::vector<std::string>& leading) {
+  std::string head = "|", rule = "|";
+  for (const auto& c : leading) head += " " + c + " |", rule += "---|";
+  for (const auto& st : compared_stages()) head += " " + st + " |", rule += "---|";
+  return head + "\n" + rule + "\n";
+}
+
 double other_stages(const nlohmann::json& r) {
   double s = 0;
   for (const char* k : {"weld vertices", "build voxel graph", "bones from the skeleton", "sample voxels of the vertices"}) {
@@ -85,11 +94,8 @@ std::string markdown_report(const nlohmann::json& doc) {
   bool any_ratio = false;
   for (const auto& r : rows) any_ratio = any_ratio || r.contains("speedup_vs_cpu");
   if (any_ratio) {
-    o << "\n## Vulkan device vs CPU (CPU time ÷ device time; above 1 the device is faster)\n\n| model | mode | res |";
-    for (const auto& s : compared_stages()) o << " " << s << " |";
-    o << "\n|---|---|---|";
-    for (size_t i = 0; i < compared_stages().size(); ++i) o << "---|";
-    o << "\n";
+    o << "\n## Vulkan device vs CPU (CPU time ÷ device time; above 1 the device is faster)\n\n"
+      << stage_table_header({"model", "mode", "res"});
     for (const auto& r : rows) {
       if (!r.contains("speedup_vs_cpu")) continue;
       o << label(r);
@@ -159,12 +165,8 @@ std::string markdown_report(const nlohmann::json& doc) {
 
   if (doc.contains("slopes") && !doc["slopes"].empty()) {
     o << "\n## Scaling: log-log slope of time against resolution\n\nA stage whose cost follows the voxel count "
-         "has the traversable voxels' slope (≈ 3); voxels × path length would be ≈ 4.\n\n| model | mode | path | "
-         "resolutions | traversable voxels |";
-    for (const auto& s : compared_stages()) o << " " << s << " |";
-    o << "\n|---|---|---|---|---|";
-    for (size_t i = 0; i < compared_stages().size(); ++i) o << "---|";
-    o << "\n";
+         "has the traversable voxels' slope (≈ 3); voxels × path length would be ≈ 4.\n\n"
+      << stage_table_header({"model", "mode", "path", "resolutions", "traversable voxels"});
     for (const auto& s : doc["slopes"]) {
       o << "| " << s["model"].get<std::string>() << " | " << s["mode"].get<std::string>() << " | "
         << s["path"].get<std::string>() << " | " << fmt("%.0f", s["from"].get<double>()) << "–"
@@ -199,11 +201,7 @@ std::string markdown_comparison(const nlohmann::json& c) {
                                : std::string("no Vulkan device"))
       << "; `" << m["command"].get<std::string>() << "`\n";
   }
-  o << "\n| model | mode | res | path |";
-  for (const auto& s : compared_stages()) o << " " << s << " |";
-  o << "\n|---|---|---|---|";
-  for (size_t i = 0; i < compared_stages().size(); ++i) o << "---|";
-  o << "\n";
+  o << "\n" << stage_table_header({"model", "mode", "res", "path"});
   for (const auto& k : c["cases"]) {
     o << "| " << k["model"].get<std::string>() << " | " << k["mode"].get<std::string>() << " | "
       << k["resolution"].get<int>() << " | " << k["path"].get<std::string>() << " |";
