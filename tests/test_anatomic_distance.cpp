@@ -5,17 +5,14 @@
 
 #include "core/error.hpp"
 #include "cpu/anatomic_distance.hpp"
+#include "test_meshes.hpp"
 
 using namespace aiw;
 
 namespace {
 
-GridSpec tiny_grid(int n) {
-  GridSpec g;
-  g.dims = {n, n, n};
-  g.width = 1.0;
-  return g;
-}
+using test::on_border;
+using test::unit_grid;
 
 // Bellman-Ford style: relax every edge until nothing changes (independent of the heap order).
 std::vector<uint32_t> brute_force(const DistanceProblem& p) {
@@ -48,13 +45,11 @@ TEST_CASE("anatomic distance: Dijkstra equals brute force on random grids with r
   std::mt19937 rng(7);
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 5 + trial % 5;
-    const GridSpec g = tiny_grid(n);
+    const GridSpec g = unit_grid(n);
     std::vector<VoxelClass> cls(g.count());
     std::vector<uint64_t> masks(g.count());
     for (int64_t i = 0; i < g.count(); ++i) {
-      const glm::ivec3 c = g.coord(i);
-      const bool border = glm::any(glm::equal(c, glm::ivec3(0))) || glm::any(glm::equal(c, g.dims - 1));
-      cls[i] = (border || rng() % 4 == 0) ? VoxelClass::Exterior
+      cls[i] = (on_border(g, g.coord(i)) || rng() % 4 == 0) ? VoxelClass::Exterior
                                           : ((rng() % 2) ? VoxelClass::Interior : VoxelClass::Boundary);
     }
     for (auto& m : masks) m = rng() % 3 == 0 ? (rng() % 8) : 0;  // 3 muscles, overlapping

@@ -30,10 +30,7 @@ fs::path scratch(const std::string& name) {
 
 std::string model(const std::string& rel) { return std::string(AIW_DATA_DIR) + "/rigged/" + rel; }
 
-const std::vector<std::string> kModels = {
-    "khronos-RiggedSimple/RiggedSimple.glb", "khronos-SimpleSkin/SimpleSkin.gltf",
-    "khronos-CesiumMan/CesiumMan.glb",       "khronos-Fox/Fox.glb",
-    "khronos-RiggedFigure/RiggedFigure.glb", "threejs-RobotExpressive/RobotExpressive.glb"};
+const std::vector<std::string>& kModels = aiw::test::kRiggedModels;
 
 void check_weights(const GltfDocument& doc, int k) {
   for (const auto& p : doc.primitives) {

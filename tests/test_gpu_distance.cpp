@@ -4,14 +4,13 @@
 // walking it in one invocation would cross lavapipe's 65,535-iteration loop cut. Validation on.
 #include <catch2/catch.hpp>
 
-#include <chrono>
-#include <iostream>
 #include <random>
 
 #include "core/error.hpp"
 #include "cpu/anatomic_distance.hpp"
 #include "gpu/gpu_distance.hpp"
 #include "test_gpu_context.hpp"
+#include "test_meshes.hpp"
 
 using namespace aiw;
 
@@ -27,15 +26,8 @@ struct Scene {
   TraversalGraph graph;
 };
 
-GridSpec cube(int n) {
-  GridSpec g;
-  g.dims = {n, n, n};
-  return g;
-}
-
-bool on_border(const GridSpec& g, const glm::ivec3& c) {
-  return glm::any(glm::equal(c, glm::ivec3(0))) || glm::any(glm::equal(c, g.dims - 1));
-}
+using test::on_border;
+using test::unit_grid;
 
 // Muscles: per voxel at random (overlapping, so most bricks mix classes), or in two slabs (whole
 // bricks of one muscle class other than 0).
@@ -55,7 +47,7 @@ void finish(Scene& s, std::mt19937& rng, int muscles) {
 // Every interior voxel traversable with probability `density`.
 Scene random_density(std::mt19937& rng, int n, double density, int muscles) {
   Scene s;
-  s.spec = cube(n);
+  s.spec = unit_grid(n);
   s.cls.assign(s.spec.count(), VoxelClass::Exterior);
   std::bernoulli_distribution keep(density);
   for (int64_t i = 0; i < s.spec.count(); ++i)
@@ -67,7 +59,7 @@ Scene random_density(std::mt19937& rng, int n, double density, int muscles) {
 // Random walks carving 1-voxel-wide tubes.
 Scene random_tubes(std::mt19937& rng, int n, int walkers, int steps, int muscles) {
   Scene s;
-  s.spec = cube(n);
+  s.spec = unit_grid(n);
   s.cls.assign(s.spec.count(), VoxelClass::Exterior);
   for (int w = 0; w < walkers; ++w) {
     glm::ivec3 p(1 + int(rng() % (n - 2)), 1 + int(rng() % (n - 2)), 1 + int(rng() % (n - 2)));
@@ -86,7 +78,7 @@ Scene random_tubes(std::mt19937& rng, int n, int walkers, int steps, int muscles
 // ends, layers (every other z) joined at the end of their last row. One path through everything.
 Scene snake(int n, std::mt19937& rng, int muscles) {
   Scene s;
-  s.spec = cube(n);
+  s.spec = unit_grid(n);
   s.cls.assign(s.spec.count(), VoxelClass::Exterior);
   auto set = [&](int x, int y, int z) { s.cls[s.spec.index(x, y, z)] = VoxelClass::Interior; };
   const int lo = 1, hi = n - 2;
@@ -115,7 +107,7 @@ Scene snake(int n, std::mt19937& rng, int muscles) {
 // the whole cross-section between layers (a maze that forces long paths through many bricks).
 Scene zigzag_walls(std::mt19937& rng, int n, int muscles) {
   Scene s;
-  s.spec = cube(n);
+  s.spec = unit_grid(n);
   s.cls.assign(s.spec.count(), VoxelClass::Exterior);
   for (int z = 1; z < n - 1; ++z)
     for (int y = 1; y < n - 1; ++y)
@@ -142,9 +134,11 @@ double random_beta(std::mt19937& rng) {
 // Solves the problems on the GPU and on the CPU and requires equal fields; returns the stats.
 GpuDistanceStats require_equal(VulkanContext& ctx, const Scene& s, int neighbors, const std::vector<Costs>& costs,
                                const std::vector<std::vector<uint32_t>>& sources,
-                               const GpuDistanceOptions& options = {}) {
+                               const GpuDistanceOptions& options = {},
+                               std::vector<std::vector<uint32_t>>* fields = nullptr) {
   GpuDistanceStats stats;
   const auto gpu = anatomic_distance_gpu(ctx, s.graph, neighbors, costs, sources, &stats, options);
+  if (fields) *fields = gpu;
   REQUIRE(gpu.size() == costs.size());
   for (size_t b = 0; b < costs.size(); ++b) {
     DistanceProblem p;
@@ -247,12 +241,12 @@ TEST_CASE("gpu distance: many bones are solved in groups and the sampled read eq
   const auto costs = random_costs(rng, s, bones, 2);
   std::vector<std::vector<uint32_t>> sources;
   for (int b = 0; b < bones; ++b) sources.push_back(random_sources(rng, s.graph, 1 + b % 3));
-  const auto stats = require_equal(*ctx, s, 26, costs, sources);
+  std::vector<std::vector<uint32_t>> full;  // the GPU fields, proven equal to Dijkstra's
+  const auto stats = require_equal(*ctx, s, 26, costs, sources, {}, &full);
   CHECK(stats.bone_groups == 2);
 
   std::vector<int32_t> samples;
   for (int v = 0; v < 500; ++v) samples.push_back(v % 7 == 0 ? -1 : int32_t(rng() % s.graph.size()));
-  const auto full = anatomic_distance_gpu(*ctx, s.graph, 26, costs, sources);
   const auto sampled = anatomic_distance_gpu_sampled(*ctx, s.graph, 26, costs, sources, samples);
   REQUIRE(sampled.size() == samples.size() * bones);
   size_t differ = 0;

@@ -106,17 +106,10 @@ TEST_CASE("lbs: GPU skinning of positions and normals matches the CPU twin on ra
 TEST_CASE("lbs: GPU skinning matches the CPU twin on the bundled models in an animated pose", "[gpu][lbs]") {
   VulkanContext* ctx = test::gpu_test_context();
   if (!ctx) return;
-  const std::vector<std::string> models = {
-      "khronos-RiggedSimple/RiggedSimple.glb", "khronos-SimpleSkin/SimpleSkin.gltf", "khronos-CesiumMan/CesiumMan.glb",
-      "khronos-Fox/Fox.glb",                   "khronos-RiggedFigure/RiggedFigure.glb",
-      "threejs-RobotExpressive/RobotExpressive.glb"};
-  for (const auto& m : models) {
+  for (const auto& m : test::kRiggedModels) {
     const auto path = test::data_path("rigged/" + m);
-    if (!std::filesystem::exists(path)) {
-      WARN("missing bundled model " << path);
-      continue;
-    }
     INFO(m);
+    REQUIRE(std::filesystem::exists(path));  // bundled: missing means a broken checkout
     const GltfDocument doc = load_gltf(path.string());
     auto pose = rest_pose(doc);
     if (!doc.model.animations.empty()) {

@@ -25,19 +25,12 @@ using namespace aiw;
 namespace {
 
 using aiw::test::box_mesh;
-using aiw::test::kPi;
+using aiw::test::grid_for;
 using aiw::test::torus;
+using aiw::test::unit_grid;
 using aiw::test::uv_sphere;
 
 
-GridSpec grid_for(const TriMesh& m, int resolution) { return make_grid(m.bbox_min(), m.bbox_max(), resolution); }
-
-// A grid of n.x*n.y*n.z unit voxels at the origin: a position p/64 snaps to lattice point p exactly.
-GridSpec unit_grid(const glm::ivec3& n) {
-  GridSpec g;
-  g.dims = n;
-  return g;
-}
 
 size_t count_of(const std::vector<VoxelClass>& c, VoxelClass k) { return size_t(std::count(c.begin(), c.end(), k)); }
 
@@ -291,15 +284,16 @@ TEST_CASE("gpu voxelize: occupancies on windows that stick out of, miss or fill 
       box_mesh(glm::dvec3(-3), glm::dvec3(40)),                    // encloses the whole grid
       box_mesh(glm::dvec3(30), glm::dvec3(31)),                    // misses the grid
   };
+  std::vector<std::vector<uint8_t>> gpu_all;
   for (const TriMesh& m : meshes) {
-    const auto gpu = voxelize_occupancy_gpu(*ctx, g, m);
+    const auto& gpu = gpu_all.emplace_back(voxelize_occupancy_gpu(*ctx, g, m));
     REQUIRE(differing_voxels(g, gpu, voxelize_occupancy(g, m)) == 0);
     const WindowOccupancy wg = voxelize_occupancy_window_gpu(*ctx, g, m), wc = voxelize_occupancy_window(g, m);
     CHECK(wg.first == wc.first);
     CHECK(wg.dims == wc.dims);
     CHECK(wg.values == wc.values);
   }
-  const auto all = voxelize_occupancy_gpu(*ctx, g, meshes[2]);
+  const auto& all = gpu_all[2];
   CHECK(std::count(all.begin(), all.end(), uint8_t(1)) == g.count());
   test::check_validation_clean(*ctx);
 }

@@ -1,14 +1,29 @@
 // Analytic test meshes (outward-facing, counter-clockwise) shared by the voxelizer tests of both paths:
-// an axis-aligned box, a UV sphere and a torus.
+// an axis-aligned box, a UV sphere and a torus; and the small grids the voxel tests use.
 #pragma once
 #include <cmath>
 #include <glm/glm.hpp>
 
+#include "core/grid.hpp"
 #include "core/mesh.hpp"
 
 namespace aiw::test {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// A grid of unit voxels at the origin (position L/64 is lattice point L).
+inline GridSpec unit_grid(const glm::ivec3& dims) {
+  GridSpec g;
+  g.dims = dims;
+  return g;
+}
+inline GridSpec unit_grid(int n) { return unit_grid(glm::ivec3(n)); }
+// The bind's grid for a mesh at a resolution.
+inline GridSpec grid_for(const TriMesh& m, int resolution) { return make_grid(m.bbox_min(), m.bbox_max(), resolution); }
+// Whether voxel c lies on the grid's outer layer (traversable voxels must not).
+inline bool on_border(const GridSpec& g, const glm::ivec3& c) {
+  return glm::any(glm::equal(c, glm::ivec3(0))) || glm::any(glm::equal(c, g.dims - 1));
+}
 
 inline TriMesh box_mesh(const glm::dvec3& lo, const glm::dvec3& hi) {
   TriMesh m;

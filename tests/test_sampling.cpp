@@ -7,18 +7,14 @@
 
 #include "cpu/anatomic_distance.hpp"
 #include "pipeline/sampling.hpp"
+#include "test_meshes.hpp"
 
 using namespace aiw;
 
 namespace {
 
-GridSpec grid_of(const glm::ivec3& dims) {
-  GridSpec g;
-  g.origin = glm::dvec3(0);
-  g.width = 1.0;
-  g.dims = dims;
-  return g;
-}
+using test::on_border;
+using test::unit_grid;
 
 // The specification: a flood fill from each unlabelled voxel in index order.
 std::vector<uint32_t> flood_fill_components(const TraversalGraph& g, int neighbors, uint32_t& count) {
@@ -54,13 +50,11 @@ TraversalGraph graph_of(const GridSpec& g, const std::vector<VoxelClass>& cls) {
 TEST_CASE("sampling: connected components equal a flood fill, labels in order of first voxel", "[sampling]") {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 60; ++trial) {
-    const GridSpec g = grid_of({4 + int(rng() % 12), 4 + int(rng() % 12), 4 + int(rng() % 12)});
+    const GridSpec g = unit_grid({4 + int(rng() % 12), 4 + int(rng() % 12), 4 + int(rng() % 12)});
     const unsigned density = 2 + trial % 5;  // sparse grids have many islands, dense ones few
     std::vector<VoxelClass> cls(size_t(g.count()), VoxelClass::Exterior);
     for (int64_t i = 0; i < g.count(); ++i) {
-      const glm::ivec3 c = g.coord(i);
-      const bool border = glm::any(glm::equal(c, glm::ivec3(0))) || glm::any(glm::equal(c, g.dims - 1));
-      if (!border && rng() % 8 < density) cls[size_t(i)] = VoxelClass::Interior;
+      if (!on_border(g, g.coord(i)) && rng() % 8 < density) cls[size_t(i)] = VoxelClass::Interior;
     }
     const TraversalGraph graph = graph_of(g, cls);
     for (int neighbors : {6, 26}) {
@@ -75,7 +69,7 @@ TEST_CASE("sampling: connected components equal a flood fill, labels in order of
 }
 
 TEST_CASE("sampling: diagonal contact joins components under 26 neighbours only", "[sampling]") {
-  const GridSpec g = grid_of({6, 6, 6});
+  const GridSpec g = unit_grid({6, 6, 6});
   std::vector<VoxelClass> cls(size_t(g.count()), VoxelClass::Exterior);
   cls[size_t(g.index(1, 1, 1))] = VoxelClass::Interior;
   cls[size_t(g.index(2, 2, 2))] = VoxelClass::Boundary;  // corner contact
@@ -89,7 +83,7 @@ TEST_CASE("sampling: diagonal contact joins components under 26 neighbours only"
 }
 
 TEST_CASE("sampling: a vertex on an unreached island reads the nearest reached voxel", "[sampling]") {
-  const GridSpec g = grid_of({12, 5, 5});
+  const GridSpec g = unit_grid({12, 5, 5});
   std::vector<VoxelClass> cls(size_t(g.count()), VoxelClass::Exterior);
   for (int x = 1; x <= 4; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior;  // reached bar
   for (int x = 8; x <= 10; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior; // island

@@ -14,6 +14,7 @@
 #include "anatomy/shoulder.hpp"
 #include "io/gltf_io.hpp"
 #include "io/obj_io.hpp"
+#include "test_meshes.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -22,7 +23,7 @@ using namespace aiw;
 namespace {
 
 const fs::path kExample = fs::path(AIW_SOURCE_DIR) / "examples" / "shoulder";
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
 
 // Samples of the signed distance to a sphere of radius r about the centre of an n^3 block.
 std::vector<float> sphere_field(const VoxelBlock& b, double r) {
@@ -33,8 +34,6 @@ std::vector<float> sphere_field(const VoxelBlock& b, double r) {
       for (int x = 0; x < b.dims.x; ++x) f[b.index(x, y, z)] = float(glm::length(glm::dvec3(x, y, z) - c) - r);
   return f;
 }
-
-std::string aiw_cmd(const std::string& args) { return std::string(AIW_EXE) + " " + args; }
 
 }  // namespace
 
@@ -77,14 +76,11 @@ TEST_CASE("the convex hull of a cube's corners and inner points is the cube", "[
 
 TEST_CASE("aiw wrap makes a closed offset surface around a cube", "[shoulder]") {
   test::TempDir dir("aiw-wrap");
-  TriMesh cube;  // 20 mm, outward-facing
-  for (int i = 0; i < 8; ++i) cube.positions.push_back({20.0f * (i & 1), 20.0f * ((i >> 1) & 1), 20.0f * ((i >> 2) & 1)});
-  const unsigned q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) cube.triangles.push_back({f[0], f[1], f[2]}), cube.triangles.push_back({f[0], f[2], f[3]});
+  const TriMesh cube = test::box_mesh(glm::dvec3(0), glm::dvec3(20));  // 20 mm, outward-facing
   REQUIRE(signed_volume(cube) == Approx(8000.0));
   save_obj(cube, (dir / "cube.obj").string());
-  const auto r = test::run_command(aiw_cmd("wrap " + (dir / "cube.obj").string() + " -o " + (dir / "skin.obj").string() +
-                                           " --offset 4 --close 0 --resolution 64 --triangles 3000 -q"));
+  const auto r = test::run_aiw("wrap " + (dir / "cube.obj").string() + " -o " + (dir / "skin.obj").string() +
+                               " --offset 4 --close 0 --resolution 64 --triangles 3000 -q");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const TriMesh skin = load_obj((dir / "skin.obj").string());
@@ -95,7 +91,7 @@ TEST_CASE("aiw wrap makes a closed offset surface around a cube", "[shoulder]") 
   CHECK(signed_volume(skin) == Approx(a * a * a + 6 * a * a * rr + 3 * kPi * a * rr * rr + 4.0 / 3.0 * kPi * rr * rr * rr)
                                    .epsilon(0.06));
   // A bad output name is a usage error.
-  CHECK(test::run_command(aiw_cmd("wrap " + (dir / "cube.obj").string() + " -o " + (dir / "skin.glb").string())).exit_code == 2);
+  CHECK(test::run_aiw("wrap " + (dir / "cube.obj").string() + " -o " + (dir / "skin.glb").string()).exit_code == 2);
 }
 
 TEST_CASE("the shoulder example is self-contained, small and credits BodyParts3D", "[shoulder]") {
@@ -166,11 +162,11 @@ TEST_CASE("binding the shoulder, AIW gives the skin over the scapula to the scap
   const std::string glb = test::shell_quote((kExample / "shoulder.glb").string());
   const std::string manifest = (kExample / "shoulder.anatomy.json").string();
   const std::string gvb = (dir / "gvb.glb").string(), aiw = (dir / "aiw.glb").string();
-  const auto r1 = test::run_command(aiw_cmd("bind " + glb + " -o " + gvb + " --resolution 80 -q"));
+  const auto r1 = test::run_aiw("bind " + glb + " -o " + gvb + " --resolution 80 -q");
   INFO(r1.output);
   REQUIRE(r1.exit_code == 0);
   const auto r2 =
-      test::run_command(aiw_cmd("bind " + glb + " -o " + aiw + " --resolution 80 -q --anatomy " + test::shell_quote(manifest)));
+      test::run_aiw("bind " + glb + " -o " + aiw + " --resolution 80 -q --anatomy " + test::shell_quote(manifest));
   INFO(r2.output);
   REQUIRE(r2.exit_code == 0);
   size_t n_gvb = 0, n_aiw = 0;

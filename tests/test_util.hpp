@@ -17,6 +17,12 @@ namespace aiw::test {
 
 namespace fs = std::filesystem;
 
+// The bundled rigged models, relative to data/rigged/.
+inline const std::vector<std::string> kRiggedModels = {
+    "khronos-RiggedSimple/RiggedSimple.glb", "khronos-SimpleSkin/SimpleSkin.gltf",
+    "khronos-CesiumMan/CesiumMan.glb",       "khronos-Fox/Fox.glb",
+    "khronos-RiggedFigure/RiggedFigure.glb", "threejs-RobotExpressive/RobotExpressive.glb"};
+
 // A path under the bundled data folder (AIW_DATA_DIR), e.g. data_path("rigged/khronos-Fox/Fox.glb").
 inline fs::path data_path(const std::string& relative) {
 #ifdef AIW_DATA_DIR

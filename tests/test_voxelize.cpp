@@ -17,7 +17,9 @@ using namespace aiw;
 namespace {
 
 using aiw::test::box_mesh;
+using aiw::test::grid_for;
 using aiw::test::kPi;
+using aiw::test::unit_grid;
 using aiw::test::torus;
 using aiw::test::uv_sphere;
 
@@ -35,7 +37,6 @@ TriMesh shuffled(TriMesh m, unsigned seed) {
   return m;
 }
 
-GridSpec grid_for(const TriMesh& m, int resolution) { return make_grid(m.bbox_min(), m.bbox_max(), resolution); }
 
 // ---- measures of the snapped mesh, in voxel units ----
 
@@ -89,14 +90,6 @@ VoxelClass class_at(const GridSpec& g, const std::vector<VoxelClass>& classes, c
   return classes[size_t(g.index(c.x, c.y, c.z))];
 }
 
-// A grid with voxel width 1 at the origin: lattice coordinate L is position L/64.
-GridSpec unit_grid(int n) {
-  GridSpec g;
-  g.origin = glm::dvec3(0);
-  g.width = 1.0;
-  g.dims = glm::ivec3(n);
-  return g;
-}
 
 // ---- brute force for mark_boundary ----
 
