@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench_stats.hpp"
+#include "core/units.hpp"
 #include "gpu/vk_buffer.hpp"
 #include "gpu/vk_context.hpp"
 #include "gpu/vk_pipeline.hpp"
@@ -27,7 +28,7 @@ Bandwidth device_copy_bandwidth(VulkanContext& ctx, uint64_t bytes, int repetiti
     rec.copy(a, b, bytes);
     rec.timestamp();
     rec.submit_and_wait();
-    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double wall_ms = ms_since(t0);
     const double ms = rec.elapsed_ms() > 0 ? rec.elapsed_ms() : wall_ms;
     if (r >= 0) gbps.push_back(2.0 * double(bytes) / (ms * 1e-3) / 1e9);
   }

@@ -162,12 +162,10 @@ void write_part(const fs::path& out_dir, const std::string& rel, const TriMesh& 
 // the angles that split the deltoid's volume into thirds: anterior (clavicular) part above the upper
 // cut, posterior (spinal) part below the lower one, lateral (acromial) part in between (it lies under
 // the acromion). Each part's voxels become a closed surface (marching tetrahedra).
-void split_deltoid(const fs::path& anatomy, const fs::path& out_dir, const shoulder::Joints& joints,
-                   std::map<std::string, size_t>& sizes) {
+void split_deltoid(const fs::path& anatomy, const fs::path& out_dir, const shoulder::Joints& j) {
   const std::string src = DEC + "muscles__deltoid.obj";
   const TriMesh d = weld_vertices(clip_by_centroid(load_obj((anatomy / src).string()), 0, -kInf, 0.0), 1e-4);
   const double h = 0.75;
-  shoulder::Joints j = joints;
   const glm::dvec3 axis = glm::normalize(j.gh - j.elbow);
   glm::dvec3 lateral(-1, 0, 0);
   lateral = glm::normalize(lateral - glm::dot(lateral, axis) * axis);
@@ -211,7 +209,6 @@ void split_deltoid(const fs::path& anatomy, const fs::path& out_dir, const shoul
     for (uint8_t v : part[k].solid) n += v;
     std::printf("  %-36s %6zu triangles, volume %.0f mm^3 (%zu voxels)\n", info.out.c_str(), m.triangles.size(),
                 signed_volume(m), n);
-    sizes[info.out] = m.triangles.size();
   }
 }
 
@@ -221,7 +218,6 @@ int run_prepare(const std::string& data, const std::string& out) {
     fail(ErrorKind::Input, data + ": has no anatomy/ folder; give the shared data folder (../shared/data)");
   const fs::path out_dir(out);
   fs::create_directories(out_dir);
-  std::map<std::string, size_t> sizes;
   std::map<std::string, TriMesh> kept;  // for the fills and the joints
   for (const Part& part : parts()) {
     TriMesh m;
@@ -237,7 +233,7 @@ int run_prepare(const std::string& data, const std::string& out) {
     kept[part.out] = m;
   }
   const shoulder::Joints joints = shoulder::place_joints(out);
-  split_deltoid(anatomy, out_dir, joints, sizes);
+  split_deltoid(anatomy, out_dir, joints);
   // Fills: the thorax (right ribs + half vertebrae, mirrored to the left, hull clipped at x = 0) and the
   // forearm (radius + ulna).
   std::vector<glm::dvec3> thorax;

@@ -31,13 +31,12 @@ struct Quadric {
     return a[0] * v.x * v.x + 2 * a[1] * v.x * v.y + 2 * a[2] * v.x * v.z + 2 * a[3] * v.x + a[4] * v.y * v.y +
            2 * a[5] * v.y * v.z + 2 * a[6] * v.y + a[7] * v.z * v.z + 2 * a[8] * v.z + a[9];
   }
-  bool optimum(glm::dvec3& out, double scale) const {
+  bool optimum(glm::dvec3& out) const {
     const glm::dmat3 A(a[0], a[1], a[2], a[1], a[4], a[5], a[2], a[5], a[7]);
     const double det = glm::determinant(A);
     const double norm = std::abs(a[0]) + std::abs(a[4]) + std::abs(a[7]);
     if (!(std::abs(det) > 1e-9 * norm * norm * norm) || norm <= 0) return false;
     out = -(glm::inverse(A) * glm::dvec3(a[3], a[6], a[8]));
-    (void)scale;
     return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(out.z);
   }
 };
@@ -92,7 +91,6 @@ TriMesh decimate_quadric(const TriMesh& input, size_t target) {
   std::vector<uint32_t> stamp(nv, 0);
   std::vector<bool> removed(nv, false);
   std::priority_queue<Candidate> heap;
-  const double scale = glm::length(mesh.bbox_max() - mesh.bbox_min());
 
   auto neighbours = [&](uint32_t v, std::vector<uint32_t>& out) {
     out.clear();
@@ -108,7 +106,7 @@ TriMesh decimate_quadric(const TriMesh& input, size_t target) {
     Quadric q = Q[a];
     q += Q[b];
     glm::dvec3 p = 0.5 * (pos[a] + pos[b]);  // kept if every candidate evaluates to NaN
-    if (!q.optimum(p, scale) || glm::length(p - 0.5 * (pos[a] + pos[b])) > 2 * glm::length(pos[a] - pos[b])) {
+    if (!q.optimum(p) || glm::length(p - 0.5 * (pos[a] + pos[b])) > 2 * glm::length(pos[a] - pos[b])) {
       const glm::dvec3 options[3] = {pos[a], pos[b], 0.5 * (pos[a] + pos[b])};
       double best = INFINITY;
       for (const auto& o : options)

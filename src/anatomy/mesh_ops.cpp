@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "cpu/lbs_normals.hpp"
 
 namespace aiw {
 namespace {
@@ -136,20 +137,7 @@ double surface_area(const TriMesh& mesh) {
   return s;
 }
 
-std::vector<glm::vec3> vertex_normals(const TriMesh& mesh) {
-  std::vector<glm::dvec3> acc(mesh.positions.size(), glm::dvec3(0.0));
-  for (const auto& t : mesh.triangles) {
-    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), d(mesh.positions[t.z]);
-    const glm::dvec3 n = glm::cross(b - a, d - a);  // twice the area, so area-weighted
-    acc[t.x] += n, acc[t.y] += n, acc[t.z] += n;
-  }
-  std::vector<glm::vec3> out(acc.size(), glm::vec3(0.0f));
-  for (size_t i = 0; i < acc.size(); ++i) {
-    const double l = glm::length(acc[i]);
-    if (l > 0) out[i] = glm::vec3(acc[i] / l);
-  }
-  return out;
-}
+std::vector<glm::vec3> vertex_normals(const TriMesh& mesh) { return vertex_normals(mesh.positions, mesh.triangles); }
 
 EdgeTopology edge_topology(const TriMesh& mesh) {
   EdgeTopology topo;

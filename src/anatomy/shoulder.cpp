@@ -262,11 +262,8 @@ nlohmann::json build_glb(const BuildOptions& opt, const std::function<void(const
   m.buffers.resize(1);
   std::vector<float> pos, nrm;
   const std::vector<glm::vec3> normals = vertex_normals(skin);
-  glm::dvec3 lo(INFINITY), hi(-INFINITY);
-  for (size_t v = 0; v < skin.positions.size(); ++v) {
+  for (size_t v = 0; v < skin.positions.size(); ++v)
     for (int k = 0; k < 3; ++k) pos.push_back(skin.positions[v][k]), nrm.push_back(normals[v][k]);
-    lo = glm::min(lo, glm::dvec3(skin.positions[v])), hi = glm::max(hi, glm::dvec3(skin.positions[v]));
-  }
   std::vector<uint32_t> idx;
   for (const auto& t : skin.triangles) idx.push_back(t.x), idx.push_back(t.y), idx.push_back(t.z);
   const size_t nv = skin.positions.size();

@@ -50,7 +50,7 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
   b->add_option("--report", cmd.report, "write a JSON report: grid, voxel counts, bones, stage timings, warnings");
   b->add_option("--preview", cmd.preview,
                 "after the bind, render a PNG sheet of the new weights (dominant joint per vertex, front, back and "
-                "side, in the rest pose and half-way through the first animation)");
+                "side, in the rest pose, and with an animation at its first and last keyframes)");
   b->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "gpu/brick_layout.hpp"
 #include "gpu/shaders.hpp"
 #include "gpu/vk_buffer.hpp"
@@ -23,7 +24,6 @@ constexpr uint32_t kHistory = 64;                 // most passes per batch (one 
 constexpr uint32_t kControlWords = kCtrlHistory + kHistory;
 constexpr uint32_t kEntriesPerGroup = 32;         // ENTRIES_PER_GROUP: workgroup size of relax and mark
 constexpr uint32_t kMaxLocalIterations = 16;      // keeps every loop of the shaders tiny (lavapipe's cut)
-constexpr uint32_t kFar = 0xFFFFFFFEu;            // a traversable voxel not reached (distance_bricks.glsl)
 constexpr uint32_t kMaxBonesPerGroup = 64;
 constexpr uint64_t kMaxPasses = 10'000'000;       // a guard only: the passes stop when nothing changes
 
@@ -42,11 +42,6 @@ struct SeedPush {
 struct SamplePush {
   uint32_t count, bones, stride;
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 void check_inputs(const TraversalGraph& graph, int neighbors,
                   const std::vector<std::vector<std::array<uint32_t, 3>>>& costs,
@@ -296,10 +291,9 @@ std::vector<std::vector<uint32_t>> anatomic_distance_gpu(
                     BufferRange(compact, b * row * 4, n * 4)},
                    SamplePush{uint32_t(n), 1, uint32_t(solver.stride)}, n);
     rec.submit_and_wait();
-    for (uint32_t b = 0; b < count; ++b) {
-      out[first + b].resize(n);
-      compact.download(out[first + b].data(), n * 4, b * row * 4);
-    }
+    // One read-back for the group (each download is a staging copy and a wait on a discrete GPU).
+    const std::vector<uint32_t> rows = compact.download_vector<uint32_t>(size_t(count) * row);
+    for (uint32_t b = 0; b < count; ++b) out[first + b].assign(rows.begin() + long(b * row), rows.begin() + long(b * row + n));
   });
   st.wall_ms = ms_since(t0);
   return out;

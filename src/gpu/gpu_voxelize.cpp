@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "cpu/voxelize.hpp"
 #include "gpu/vk_buffer.hpp"
 #include "gpu/vk_pipeline.hpp"
@@ -19,7 +20,6 @@ constexpr int64_t W = kLatticeUnits;          // voxel width in lattice units
 constexpr int64_t kHalf = kLatticeUnits / 2;  // voxel centre offset
 // Mirrors of the shaders' record layouts.
 constexpr uint32_t kBoundaryRecordWords = 4 + 5 * 2 + 10 * 5 * 2;  // voxelize_boundary.comp
-constexpr uint32_t kCrossingRecordWords = 12;                      // voxelize_crossings.comp
 constexpr uint64_t kMaxBatchItems = uint64_t(1) << 30;             // invocations per dispatch
 
 struct BoundaryPush {
@@ -174,6 +174,8 @@ struct AxisTriangles {
   std::vector<int64_t> ranges;  // per record: lo_u, hi_u, lo_w, hi_w
 };
 
+// Records of 12 words, as voxelize_crossings.comp reads them: the projected vertices (6), heights (3),
+// orientation sign (1) and doubled area (2, int64).
 AxisTriangles prepare_axis(const GridSpec& grid, const std::vector<LatticeTriangle>& tris, int a) {
   AxisTriangles out;
   const int u = (a + 1) % 3, w = (a + 2) % 3;
@@ -201,7 +203,6 @@ AxisTriangles prepare_axis(const GridSpec& grid, const std::vector<LatticeTriang
   return out;
 }
 
-std::string mib(uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 // A device-local buffer of at least 16 bytes holding `words` (uploaded when not empty).
 Buffer upload_words(VulkanContext& ctx, const std::vector<uint32_t>& words, const std::string& name) {
@@ -215,9 +216,6 @@ Buffer upload_words(VulkanContext& ctx, const std::vector<uint32_t>& words, cons
   return b;
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "cpu/anatomic_distance.hpp"
 #include "gpu/vk_buffer.hpp"
 #include "gpu/vk_pipeline.hpp"
@@ -73,7 +74,7 @@ std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const 
     if (vw.count == 0) unreached.push_back(v);
   }
   if (!unreached.empty()) fail_unreached_vertices(unreached);
-  if (stats) stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) stats->wall_ms = ms_since(t0);
   return out;
 }
 

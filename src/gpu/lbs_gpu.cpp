@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "gpu/shaders_render.hpp"
 #include "gpu/vk_pipeline.hpp"
 
@@ -72,7 +73,7 @@ LbsGpuBuffers skin_positions_normals_gpu_buffers(VulkanContext& ctx, const std::
   rec.submit_and_wait();
   if (stats) {
     stats->device_ms = rec.elapsed_ms();
-    stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    stats->wall_ms = ms_since(t0);
   }
   return b;
 }
@@ -101,7 +102,7 @@ SkinnedPositionsNormals skin_positions_normals_gpu(VulkanContext& ctx, const std
   const LbsGpuBuffers b =
       skin_positions_normals_gpu_buffers(ctx, rest, rest_normals, joints, weights, skin_matrix, stats);
   SkinnedPositionsNormals out = download_skinned(b, !rest_normals.empty());
-  if (stats) stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) stats->wall_ms = ms_since(t0);
   return out;
 }
 

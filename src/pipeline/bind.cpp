@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "cpu/anatomic_distance.hpp"
 #include "cpu/voxelize.hpp"
 #include "gpu/gpu_voxelize.hpp"
@@ -122,7 +123,6 @@ void check_device_fits(const VulkanContext& ctx, const glm::dvec3& lo, const glm
   int largest = 0;
   for (int r = resolution - 1; r >= 8 && !largest; --r)
     if (fits(voxelizer_need(make_grid(lo, hi, r), info.max_storage_buffer_range))) largest = r;
-  auto mib = [](uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MiB"; };
   fail(ErrorKind::Device, "resolution " + std::to_string(resolution) + " gives a " + std::to_string(grid.dims.x) + "x" +
                               std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + " grid for which the GPU voxelizer needs " +
                               mib(need.total) + " on " + info.name + " (" + mib(need.binding) +

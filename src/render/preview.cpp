@@ -56,7 +56,6 @@ struct MergedMesh {
   std::vector<int> joint_legend;  // merged joint -> legend index (one per distinct node, skeleton order)
   std::vector<std::string> legend_names;
   std::vector<size_t> skin_base;  // first merged joint of each skin
-  std::vector<size_t> prim_base;  // first merged vertex of each primitive
 };
 
 std::vector<glm::vec3> file_normals(const GltfDocument& doc, const SkinnedPrimitive& p) {
@@ -96,7 +95,6 @@ MergedMesh merge(const GltfDocument& doc) {
   }
   for (const auto& p : doc.primitives) {
     const uint32_t base = uint32_t(m.rest.size());
-    m.prim_base.push_back(base);
     m.rest.insert(m.rest.end(), p.positions.begin(), p.positions.end());
     const auto n = file_normals(doc, p);
     m.normals.insert(m.normals.end(), n.begin(), n.end());
