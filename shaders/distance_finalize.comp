@@ -1,5 +1,5 @@
 // After each relaxation pass (distance_relax.comp, distance_mark.comp): turns the length of the
-// next active list into the indirect dispatch arguments of the next pass (entries_per_group entries
+// next active list into the indirect dispatch arguments of the next pass (ENTRIES_PER_GROUP entries
 // per workgroup, 2D when there are more than max_groups_x groups), empties the list just processed,
 // records the length in the batch history and adds the pass's counts to the 64-bit totals.
 // One invocation.
@@ -15,7 +15,6 @@ layout(push_constant) uniform Push {
   uint parity;        // half just processed; the next list is half 1 - parity
   uint max_groups_x;  // maxComputeWorkGroupCount[0]
   uint history_index; // where this pass's next-list length goes in the history
-  uint entries_per_group;
 } pc;
 
 void add64(uint at, uint value) {
@@ -27,7 +26,7 @@ void add64(uint at, uint value) {
 void main() {
   const uint next = 1 - pc.parity;
   const uint n = control[CTRL_COUNT + next];
-  const uint groups = (n + pc.entries_per_group - 1) / pc.entries_per_group;
+  const uint groups = (n + ENTRIES_PER_GROUP - 1) / ENTRIES_PER_GROUP;
   const uint x = min(groups, pc.max_groups_x);
   control[CTRL_ARGS + 3 * next + 0] = x;
   control[CTRL_ARGS + 3 * next + 1] = x == 0 ? 1 : (groups + x - 1) / x;

@@ -31,7 +31,7 @@ struct PassPush {  // shaders/include/distance_pass.glsl
   uint32_t parity, stamp, nbricks, nclasses, list_capacity, local_iterations, lower_bounds;
 };
 struct FinalizePush {
-  uint32_t parity, max_groups_x, history_index, entries_per_group;
+  uint32_t parity, max_groups_x, history_index;
 };
 struct InitPush {
   uint32_t count;
@@ -217,7 +217,7 @@ struct Solver {
         rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control,
                               args);
         rec.barrier();
-        rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k, kEntriesPerGroup}, 1);
+        rec.dispatch(*finalize, {control}, FinalizePush{parity, max_x, k}, 1);
         rec.barrier();
         parity ^= 1;
       }
