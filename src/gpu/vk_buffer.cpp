@@ -18,7 +18,8 @@ std::string mib(uint64_t bytes) {
   return buf;
 }
 
-// The memory type for `bits` with all of `required` (and as many of `preferred` as possible); -1 if none.
+}  // namespace
+
 int find_memory_type(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, VkMemoryPropertyFlags required,
                      VkMemoryPropertyFlags preferred) {
   int best = -1;
@@ -31,8 +32,6 @@ int find_memory_type(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, 
   }
   return best;
 }
-
-}  // namespace
 
 Buffer::Buffer(VulkanContext& ctx, uint64_t bytes, MemoryUse use, const std::string& name)
     : ctx_(&ctx), size_(bytes), use_(use), name_(name) {

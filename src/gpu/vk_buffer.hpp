@@ -21,6 +21,10 @@ namespace aiw {
 
 class VulkanContext;
 
+// The memory type for `bits` with all of `required` (and as many of `preferred` as possible); -1 if none.
+int find_memory_type(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, VkMemoryPropertyFlags required,
+                     VkMemoryPropertyFlags preferred);
+
 enum class MemoryUse { DeviceLocal, HostVisible };
 
 class Buffer {

@@ -15,6 +15,16 @@ constexpr uint32_t kMaxTimestamps = 256;
 
 }  // namespace
 
+VkShaderModule create_shader_module(VkDevice device, const ShaderCode& code) {
+  VkShaderModuleCreateInfo ci{};
+  ci.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  ci.codeSize = code.bytes;
+  ci.pCode = code.words;
+  VkShaderModule m = VK_NULL_HANDLE;
+  AIW_VK_CHECK(vkCreateShaderModule(device, &ci, nullptr, &m));
+  return m;
+}
+
 void spirv_local_size(const uint32_t* words, size_t bytes, uint32_t out[3]) {
   const size_t n = bytes / 4;
   if (n < 5 || words[0] != 0x07230203u) fail(ErrorKind::Internal, "embedded shader is not SPIR-V");
@@ -46,11 +56,7 @@ ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uin
   if (bindings > kMaxBindings) fail(ErrorKind::Internal, "shader " + name_ + ": too many bindings");
   VkDevice dev = ctx.device();
   try {
-    VkShaderModuleCreateInfo smi{};
-    smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-    smi.codeSize = code.bytes;
-    smi.pCode = code.words;
-    AIW_VK_CHECK(vkCreateShaderModule(dev, &smi, nullptr, &module_));
+    module_ = create_shader_module(dev, code);
     std::vector<VkDescriptorSetLayoutBinding> b(bindings);
     for (uint32_t i = 0; i < bindings; ++i)
       b[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};

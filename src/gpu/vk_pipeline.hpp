@@ -60,6 +60,9 @@ class ComputePipeline {
 // The workgroup size declared in a SPIR-V module; throws Error(Internal) when there is none.
 void spirv_local_size(const uint32_t* words, size_t bytes, uint32_t out[3]);
 
+// A shader module of embedded SPIR-V (compute or graphics). Throws aiw::Error(Device) on failure.
+VkShaderModule create_shader_module(VkDevice device, const ShaderCode& code);
+
 // A storage-buffer binding: a whole buffer, or `bytes` of it from `offset` (bytes 0: to the end).
 struct BufferRange {
   BufferRange(const Buffer& b) : buffer(&b) {}  // NOLINT: implicit on purpose

@@ -6,7 +6,9 @@
 
 #include "core/error.hpp"
 #include "gpu/shaders_render.hpp"
+#include "gpu/vk_buffer.hpp"
 #include "gpu/vk_check.hpp"
+#include "gpu/vk_pipeline.hpp"
 
 namespace aiw {
 
@@ -24,24 +26,6 @@ struct RenderPush {
   glm::vec4 shading;
 };
 static_assert(sizeof(RenderPush) == 112, "push constants of shaders/render_mesh.vert");
-
-uint32_t memory_type(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, VkMemoryPropertyFlags want) {
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
-    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & want) == want) return i;
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
-    if (bits & (1u << i)) return i;
-  fail(ErrorKind::Device, "no Vulkan memory type for the preview's images");
-}
-
-VkShaderModule make_module(VkDevice dev, const ShaderCode& code) {
-  VkShaderModuleCreateInfo ci{};
-  ci.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  ci.codeSize = code.bytes;
-  ci.pCode = code.words;
-  VkShaderModule m = VK_NULL_HANDLE;
-  AIW_VK_CHECK(vkCreateShaderModule(dev, &ci, nullptr, &m));
-  return m;
-}
 
 glm::vec4 vec4_of(const glm::vec3& v, float w) { return {v, w}; }
 
@@ -184,8 +168,8 @@ OffscreenRenderer::OffscreenRenderer(VulkanContext& ctx, int width, int height)
     pli.pPushConstantRanges = &pr;
     AIW_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
 
-    vert_ = make_module(dev, shaders::render_mesh());
-    frag_ = make_module(dev, shaders::render_lit());
+    vert_ = create_shader_module(dev, shaders::render_mesh());
+    frag_ = create_shader_module(dev, shaders::render_lit());
     VkPipelineShaderStageCreateInfo st[2]{};
     st[0].sType = st[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     st[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -311,7 +295,9 @@ void OffscreenRenderer::create_image(VkFormat format, VkImageUsageFlags usage, V
   VkMemoryAllocateInfo ai{};
   ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
   ai.allocationSize = req.size;
-  ai.memoryTypeIndex = memory_type(ctx_.memory_properties(), req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  const int type = find_memory_type(ctx_.memory_properties(), req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  if (type < 0) fail(ErrorKind::Device, "no Vulkan memory type for the preview's images");
+  ai.memoryTypeIndex = uint32_t(type);
   AIW_VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &memory));
   AIW_VK_CHECK(vkBindImageMemory(dev, image, memory, 0));
   VkImageViewCreateInfo vi{};
