@@ -145,6 +145,14 @@ if(AIW_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME long_functions COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/long_functions.py
            ${CMAKE_SOURCE_DIR}/src)
+  # Every C++ file is formatted as .clang-format says (tools/check_format.sh; clang-format-14 from setup.sh).
+  find_program(AIW_CLANG_FORMAT clang-format-14)
+  if(AIW_CLANG_FORMAT)
+    add_test(NAME clang_format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_format.sh ${CMAKE_SOURCE_DIR})
+    set_tests_properties(clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${AIW_CLANG_FORMAT}")
+  else()
+    message(STATUS "clang-format-14 not found: the clang_format test is left out (scripts/setup.sh installs it)")
+  endif()
 endif()
 
 if(AIW_BUILD_BENCHMARKS)

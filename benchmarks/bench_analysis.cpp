@@ -9,8 +9,8 @@
 namespace aiw::bench {
 
 const std::vector<std::string>& compared_stages() {
-  static const std::vector<std::string> s = {"voxelize skin", "voxelize anatomy", "anatomic distance", "weights", "LBS",
-                                             "bind total"};
+  static const std::vector<std::string> s = {"voxelize skin", "voxelize anatomy", "anatomic distance", "weights",
+                                             "LBS",           "bind total"};
   return s;
 }
 
@@ -58,12 +58,9 @@ nlohmann::json slopes(const nlohmann::json& rows) {
       res.push_back((*r)["resolution"].get<double>());
       vox.push_back((*r)["voxels"]["traversable"].get<double>());
     }
-    nlohmann::json s = {{"model", std::get<0>(key)},
-                        {"mode", std::get<1>(key)},
-                        {"path", std::get<2>(key)},
-                        {"from", res.front()},
-                        {"to", res.back()},
-                        {"traversable_voxels", log_log_slope(res, vox)}};
+    nlohmann::json s = {{"model", std::get<0>(key)}, {"mode", std::get<1>(key)},
+                        {"path", std::get<2>(key)},  {"from", res.front()},
+                        {"to", res.back()},          {"traversable_voxels", log_log_slope(res, vox)}};
     for (const auto& st : compared_stages()) {
       std::vector<double> x, t;
       for (const auto* r : list) {
@@ -92,16 +89,22 @@ nlohmann::json compare_runs(const nlohmann::json& before, const nlohmann::json& 
     if (!r.contains("skipped")) a[key(r)] = &r;
   for (const auto& r : after["rows"])
     if (!r.contains("skipped")) b[key(r)] = &r;
-  nlohmann::json out = {{"before", before["meta"]}, {"after", after["meta"]}, {"cases", nlohmann::json::array()},
-                        {"only_before", nlohmann::json::array()}, {"only_after", nlohmann::json::array()}};
+  nlohmann::json out = {{"before", before["meta"]},
+                        {"after", after["meta"]},
+                        {"cases", nlohmann::json::array()},
+                        {"only_before", nlohmann::json::array()},
+                        {"only_after", nlohmann::json::array()}};
   for (const auto& [k, ra] : a) {
     const auto it = b.find(k);
     if (it == b.end()) {
       out["only_before"].push_back(label(*ra));
       continue;
     }
-    nlohmann::json c = {{"model", std::get<0>(k)}, {"mode", std::get<1>(k)}, {"resolution", std::get<2>(k)},
-                        {"path", std::get<3>(k)}, {"stages", nlohmann::json::object()}};
+    nlohmann::json c = {{"model", std::get<0>(k)},
+                        {"mode", std::get<1>(k)},
+                        {"resolution", std::get<2>(k)},
+                        {"path", std::get<3>(k)},
+                        {"stages", nlohmann::json::object()}};
     for (const auto& st : compared_stages()) {
       const double x = stage_median(*ra, st), y = stage_median(*it->second, st);
       if (x > 0 && y > 0) c["stages"][st] = {{"before_s", x}, {"after_s", y}, {"speedup", x / y}};

@@ -8,9 +8,9 @@
 #include "core/progress.hpp"
 #include "cpu/lbs.hpp"
 #include "gpu/lbs_gpu.hpp"
-#include "vk/vk_context.hpp"
 #include "pipeline/bind.hpp"
 #include "rig/posing.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw::bench {
 
@@ -92,9 +92,15 @@ void time_lbs(const CaseSpec& spec, const std::vector<PrimitiveInfluences>& infl
 }  // namespace
 
 const std::vector<std::string>& stage_names() {
-  static const std::vector<std::string> names = {
-      "weld vertices", "voxelize skin", "voxelize anatomy", "build voxel graph", "bones from the skeleton",
-      "sample voxels of the vertices", "anatomic distance", "weights", "LBS"};
+  static const std::vector<std::string> names = {"weld vertices",
+                                                 "voxelize skin",
+                                                 "voxelize anatomy",
+                                                 "build voxel graph",
+                                                 "bones from the skeleton",
+                                                 "sample voxels of the vertices",
+                                                 "anatomic distance",
+                                                 "weights",
+                                                 "LBS"};
   return names;
 }
 
@@ -121,7 +127,8 @@ nlohmann::json run_case(const CaseSpec& spec, const std::function<void(const std
   try {
     for (int r = -1; r < spec.runs; ++r) {  // run -1 is the warm-up (pipelines, caches, page faults)
       say(spec.name + " at " + std::to_string(spec.resolution) + " on the " + (spec.gpu ? "Vulkan device" : "CPU") +
-          ": " + (r < 0 ? std::string("warm-up") : "run " + std::to_string(r + 1) + " of " + std::to_string(spec.runs)));
+          ": " +
+          (r < 0 ? std::string("warm-up") : "run " + std::to_string(r + 1) + " of " + std::to_string(spec.runs)));
       Progress progress(false);
       const auto t0 = Clock::now();
       BindResult result = bind(*spec.doc, spec.anatomy, opt, progress);
@@ -180,8 +187,8 @@ nlohmann::json run_case(const CaseSpec& spec, const std::function<void(const std
   const double distance_s = stage_s.count("anatomic distance") ? spread_of(stage_s["anatomic distance"]).median : 0.0;
   nlohmann::json dist;
   if (spec.gpu) {
-    const double device_ms = stage_device_ms.count("anatomic distance")
-                                 ? spread_of(stage_device_ms["anatomic distance"]).median : 0.0;
+    const double device_ms =
+        stage_device_ms.count("anatomic distance") ? spread_of(stage_device_ms["anatomic distance"]).median : 0.0;
     const double bytes = kModelBytesPerVisit * double(visits) + kModelBytesPerUpdate * double(updates);
     dist = {{"passes", passes},
             {"brick_visits", visits},

@@ -18,15 +18,15 @@ class VulkanContext;
 namespace aiw::bench {
 
 struct CaseSpec {
-  std::string name;                // shown in the tables: the file's stem
+  std::string name;  // shown in the tables: the file's stem
   const GltfDocument* doc = nullptr;
   const Anatomy* anatomy = nullptr;  // AIW when set, GVB otherwise
   int resolution = 256;
-  VulkanContext* gpu = nullptr;    // nullptr: the CPU reference path
-  int runs = 3;                    // timed runs after one warm-up
-  int threads = 0;                 // CPU threads (0: one per core)
-  int candidates = 0;              // BindOptions::candidates (0: every bone's field; K: the K nearest)
-  JointRules joints;               // --include-joints / --exclude-joints of aiw bind
+  VulkanContext* gpu = nullptr;  // nullptr: the CPU reference path
+  int runs = 3;                  // timed runs after one warm-up
+  int threads = 0;               // CPU threads (0: one per core)
+  int candidates = 0;            // BindOptions::candidates (0: every bone's field; K: the K nearest)
+  JointRules joints;             // --include-joints / --exclude-joints of aiw bind
 };
 
 // The stages every row reports, in order (bind stages, then "LBS").

@@ -34,9 +34,9 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/grid.hpp"
-#include "vk/vk_context.hpp"
 #include "io/anatomy_manifest.hpp"
 #include "io/gltf_io.hpp"
+#include "vk/vk_context.hpp"
 
 using namespace aiw;
 
@@ -90,9 +90,12 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) fail(ErrorKind::Usage, s + " needs a value\n" + kUsage);
       return argv[++i];
     };
-    if (s == "--runs") a.runs = parse_int(s, value(), 1, 1000);
-    else if (s == "--threads") a.threads = parse_int(s, value(), 0, 4096);
-    else if (s == "--candidates") a.candidates = parse_int(s, value(), 0, 64);
+    if (s == "--runs")
+      a.runs = parse_int(s, value(), 1, 1000);
+    else if (s == "--threads")
+      a.threads = parse_int(s, value(), 0, 4096);
+    else if (s == "--candidates")
+      a.candidates = parse_int(s, value(), 0, 64);
     else if (s == "--include-joints" || s == "--exclude-joints") {
       std::vector<std::string>& globs = s == "--include-joints" ? a.joints.include : a.joints.exclude;
       const std::string list = value();
@@ -101,8 +104,7 @@ Args parse(int argc, char** argv) {
         if (comma > start) globs.push_back(list.substr(start, comma - start));
         start = comma + 1;
       }
-    }
-    else if (s == "--resolutions") {
+    } else if (s == "--resolutions") {
       a.resolutions.clear();
       const std::string list = value();
       size_t start = 0;
@@ -116,19 +118,24 @@ Args parse(int argc, char** argv) {
       a.device = value();
       if (a.device != "cpu" && a.device != "gpu" && a.device != "both")
         fail(ErrorKind::Usage, "--device is cpu, gpu or both, not '" + a.device + "'");
-    } else if (s == "--json") a.json = value();
-    else if (s == "--markdown") a.markdown = value();
-    else if (s == "--render") a.render = value();
+    } else if (s == "--json")
+      a.json = value();
+    else if (s == "--markdown")
+      a.markdown = value();
+    else if (s == "--render")
+      a.render = value();
     else if (s == "--compare") {
       a.compare.push_back(value());
       a.compare.push_back(value());
-    }
-    else if (s == "--anatomy") pending_anatomy = value();
-    else if (s == "-q" || s == "--quiet") a.quiet = true;
+    } else if (s == "--anatomy")
+      pending_anatomy = value();
+    else if (s == "-q" || s == "--quiet")
+      a.quiet = true;
     else if (s == "-h" || s == "--help") {
       std::fputs(kUsage, stdout);
       std::exit(0);
-    } else if (!s.empty() && s[0] == '-') fail(ErrorKind::Usage, "unknown option '" + s + "'\n" + kUsage);
+    } else if (!s.empty() && s[0] == '-')
+      fail(ErrorKind::Usage, "unknown option '" + s + "'\n" + kUsage);
     else {
       a.models.push_back({s, pending_anatomy});
       pending_anatomy.clear();
@@ -140,7 +147,8 @@ Args parse(int argc, char** argv) {
     fail(ErrorKind::Usage, "--render re-renders a saved run; it takes no models");
   if (!a.compare.empty() && (!a.models.empty() || !a.render.empty()))
     fail(ErrorKind::Usage, "--compare compares two saved runs; it takes no models and no --render");
-  if (a.models.empty() && a.render.empty() && a.compare.empty()) fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
+  if (a.models.empty() && a.render.empty() && a.compare.empty())
+    fail(ErrorKind::Usage, std::string("name at least one model (.glb or .gltf)\n") + kUsage);
   for (const std::string* out : {&a.json, &a.markdown}) {  // fail now, not after the whole benchmark
     if (out->empty()) continue;
     const std::filesystem::path dir = std::filesystem::absolute(*out).parent_path();
@@ -159,7 +167,8 @@ void check_saved_run(const nlohmann::json& doc, const std::string& path) {
   };
   need(doc, {"meta", "rows", "slopes"}, "the document");
   need(doc["meta"], {"date", "command", "host", "threads", "runs", "host_copy_gbps"}, "meta");
-  if (doc["meta"].contains("device")) need(doc["meta"]["device"], {"name", "type", "driver", "copy_gbps", "copy_bytes"}, "meta.device");
+  if (doc["meta"].contains("device"))
+    need(doc["meta"]["device"], {"name", "type", "driver", "copy_gbps", "copy_bytes"}, "meta.device");
   for (const auto& r : doc["rows"]) {
     need(r, {"model", "mode", "resolution", "path"}, "a row");
     if (r.contains("skipped")) continue;
@@ -167,9 +176,10 @@ void check_saved_run(const nlohmann::json& doc, const std::string& path) {
     need(r["bind_total"], {"median_s", "spread"}, "a row's bind_total");
     need(r["memory"], {"peak_host_bytes"}, "a row's memory");
     need(r["distance"], {"updates_per_s"}, "a row's distance");
-    need(r["distance"], r["path"] == "gpu" ? std::initializer_list<const char*>{"passes", "brick_visits", "voxel_updates",
-                                                                                "model_bytes_per_pass", "achieved_gbps"}
-                                          : std::initializer_list<const char*>{"voxels_settled"},
+    need(r["distance"],
+         r["path"] == "gpu" ? std::initializer_list<const char*>{"passes", "brick_visits", "voxel_updates",
+                                                                 "model_bytes_per_pass", "achieved_gbps"}
+                            : std::initializer_list<const char*>{"voxels_settled"},
          "a row's distance");
     for (const auto& [k, v] : r["stages"].items()) need(v, {"median_s"}, "stage " + k);
   }
@@ -226,24 +236,22 @@ int run(int argc, char** argv) {
     anatomies.push_back(m.anatomy.empty() ? nullptr : std::make_unique<Anatomy>(load_anatomy(m.anatomy, docs.back())));
   }
 
-  nlohmann::json meta = {{"date", utc_now()},
-                         {"command", args.command},
-                         {"host", bench::host_cpu_summary()},
-                         {"threads", args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency()))},
-                         {"runs", args.runs},
-                         {"candidates", args.candidates},
-                         {"aiw", "0.1.0"}};
+  nlohmann::json meta = {
+      {"date", utc_now()},
+      {"command", args.command},
+      {"host", bench::host_cpu_summary()},
+      {"threads", args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency()))},
+      {"runs", args.runs},
+      {"candidates", args.candidates},
+      {"aiw", "0.1.0"}};
   std::unique_ptr<VulkanContext> ctx;
   if (args.device != "cpu") {
     ctx = std::make_unique<VulkanContext>();
     say("Vulkan device " + ctx->info().name + "; measuring its buffer copy bandwidth");
     const bench::Bandwidth bw = bench::device_copy_bandwidth(*ctx);
-    meta["device"] = {{"name", ctx->info().name},
-                      {"type", ctx->info().type},
-                      {"driver", ctx->info().driver},
-                      {"timestamps", ctx->info().timestamp_period_ns > 0},
-                      {"copy_gbps", bw.gbps},
-                      {"copy_bytes", bw.bytes}};
+    meta["device"] = {{"name", ctx->info().name},     {"type", ctx->info().type},
+                      {"driver", ctx->info().driver}, {"timestamps", ctx->info().timestamp_period_ns > 0},
+                      {"copy_gbps", bw.gbps},         {"copy_bytes", bw.bytes}};
   }
   say("measuring host memcpy bandwidth");
   meta["host_copy_gbps"] = bench::host_copy_bandwidth().gbps;

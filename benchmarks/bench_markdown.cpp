@@ -25,7 +25,8 @@ std::string grid_text(const nlohmann::json& row) {
   std::string s;
   for (const auto& g : row["grids"]) {
     if (!s.empty()) s += " + ";
-    s += std::to_string(g[0].get<int>()) + "×" + std::to_string(g[1].get<int>()) + "×" + std::to_string(g[2].get<int>());
+    s +=
+        std::to_string(g[0].get<int>()) + "×" + std::to_string(g[1].get<int>()) + "×" + std::to_string(g[2].get<int>());
   }
   return s;
 }
@@ -49,7 +50,8 @@ std::string stage_table_header(const std::vector<std::string>& leading) {
 
 double other_stages(const nlohmann::json& r) {
   double s = 0;
-  for (const char* k : {"weld vertices", "build voxel graph", "bones from the skeleton", "sample voxels of the vertices"}) {
+  for (const char* k :
+       {"weld vertices", "build voxel graph", "bones from the skeleton", "sample voxels of the vertices"}) {
     const double m = stage_median(r, k);
     if (m > 0) s += m;
   }
@@ -110,8 +112,10 @@ std::string markdown_report(const nlohmann::json& doc) {
   o << "\n## The anatomic distance stage\n\nCPU: voxels settled by Dijkstra (one per reached voxel and bone). "
        "Vulkan: relaxation passes, (brick, bone) visits, voxels lowered, and the modelled traffic of the kernels "
        "(bench_case.hpp) against the measured buffer copy.\n\n"
-       "| model | mode | res | path | passes | brick visits | voxel updates | updates/s | time (s) | device time (ms) | "
-       "traffic/pass (MB) | achieved GB/s | of copy bandwidth |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| model | mode | res | path | passes | brick visits | voxel updates | updates/s | time (s) | device time (ms) "
+       "| "
+       "traffic/pass (MB) | achieved GB/s | of copy bandwidth "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const double copy = meta.contains("device") ? meta["device"]["copy_gbps"].get<double>() : 0.0;
   for (const auto& r : rows) {
     if (r.contains("skipped")) continue;
@@ -172,7 +176,8 @@ std::string markdown_report(const nlohmann::json& doc) {
         << s["path"].get<std::string>() << " | " << fmt("%.0f", s["from"].get<double>()) << "–"
         << fmt("%.0f", s["to"].get<double>()) << " | " << fmt("%.2f", s["traversable_voxels"].get<double>()) << " |";
       for (const auto& st : compared_stages())
-        o << " " << (s.contains("stages") && s["stages"].contains(st) ? fmt("%.2f", s["stages"][st].get<double>()) : "—")
+        o << " "
+          << (s.contains("stages") && s["stages"].contains(st) ? fmt("%.2f", s["stages"][st].get<double>()) : "—")
           << " |";
       o << "\n";
     }
@@ -197,8 +202,9 @@ std::string markdown_comparison(const nlohmann::json& c) {
   for (const char* side : {"before", "after"}) {
     const auto& m = c[side];
     o << "- " << side << ": " << m["date"].get<std::string>() << ", " << m["host"].get<std::string>() << ", "
-      << (m.contains("device") ? m["device"]["name"].get<std::string>() + " (" + m["device"]["driver"].get<std::string>() + ")"
-                               : std::string("no Vulkan device"))
+      << (m.contains("device")
+              ? m["device"]["name"].get<std::string>() + " (" + m["device"]["driver"].get<std::string>() + ")"
+              : std::string("no Vulkan device"))
       << "; `" << m["command"].get<std::string>() << "`\n";
   }
   o << "\n" << stage_table_header({"model", "mode", "res", "path"});

@@ -1,11 +1,11 @@
 #include "bench_stats.hpp"
 
+#include <malloc.h>
+#include <sched.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <malloc.h>
-#include <sched.h>
 #include <set>
 
 namespace aiw::bench {

@@ -15,9 +15,7 @@ class FuzzBackend final : public Backend {
   bool on_device() const override { return false; }
   void check_fits(const TriMesh&, int) const override {}
   VoxelBricks voxelize_skin(const GridSpec&, const TriMesh&, Progress&, double&) override { heavy(); }
-  WindowOccupancy voxelize_occupancy(const GridSpec&, const TriMesh&, const std::string&, double&) override {
-    heavy();
-  }
+  WindowOccupancy voxelize_occupancy(const GridSpec&, const TriMesh&, const std::string&, double&) override { heavy(); }
   SolveOutput solve_distances(const DistanceProblem&, const std::vector<int32_t>&, const std::vector<std::string>&,
                               Progress&, double&) override {
     heavy();

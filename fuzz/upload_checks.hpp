@@ -40,8 +40,7 @@ inline void check_skeleton(const SkinGroup& group, const WeldedSkin& welded) {
   SkinQuery q;
   q.inside = [grid](const glm::dvec3& p) { return grid.contains(grid.voxel_of(p)); };
   q.crosses = [inside = q.inside](const std::vector<Segment>& segments) {
-    return std::any_of(segments.begin(), segments.end(),
-                       [&](const Segment& s) { return inside(s.a) || inside(s.b); });
+    return std::any_of(segments.begin(), segments.end(), [&](const Segment& s) { return inside(s.a) || inside(s.b); });
   };
   q.nearest = [grid](const glm::dvec3& p, double max_distance, glm::dvec3& centre) {
     const glm::dvec3 c = glm::clamp(p, grid.center(glm::ivec3(0)), grid.center(grid.dims - 1));

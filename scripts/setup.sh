@@ -13,9 +13,10 @@ $SUDO apt-get install -y --no-install-recommends \
   libmeshoptimizer-dev python3 \
   libcpp-httplib-dev libhiredis-dev redis-server \
   chromium \
-  clang-14 libfuzzer-14-dev
+  clang-14 libfuzzer-14-dev clang-format-14
 # (the service: cpp-httplib for HTTP, hiredis and redis-server for the Redis mode and its tests;
-#  chromium: the web page's test drives it headless; clang-14 and libFuzzer: scripts/fuzz_smoke.sh, fuzz/)
+#  chromium: the web page's test drives it headless; clang-14 and libFuzzer: scripts/fuzz_smoke.sh, fuzz/;
+#  clang-format-14: the clang_format test, tools/check_format.sh)
 # Node.js and npm run the Khronos glTF validator in the tests; the machine image usually has them.
 if ! command -v npm >/dev/null 2>&1; then
   $SUDO apt-get install -y --no-install-recommends nodejs npm

@@ -12,11 +12,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <httplib.h>
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <functional>
 #include <cstdlib>
-#include <httplib.h>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -27,7 +27,6 @@
 
 #include "service/redis_client.hpp"
 #include "test_util.hpp"
-
 
 namespace aiw::test {
 
@@ -139,7 +138,8 @@ class Server {
     const auto t0 = std::chrono::steady_clock::now();
     while (!fs::exists(port_file)) {
       if (!child_->running()) FAIL("aiw serve exited before listening:\n" << child_->log());
-      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60)) FAIL("aiw serve did not start:\n" << child_->log());
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60))
+        FAIL("aiw serve did not start:\n" << child_->log());
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     port_ = std::stoi(read_file(port_file));
@@ -167,16 +167,16 @@ class RedisServer {
       port_ = free_loopback_port();
       const std::string path = run_command("command -v redis-server").output;
       child_ = std::make_unique<Child>(
-          std::vector<std::string>{path.substr(0, path.find('\n')), "--port", std::to_string(port_), "--bind", "127.0.0.1",
-                                   "--dir", dir.string(), "--save", "", "--appendonly", "no", "--daemonize", "no"},
+          std::vector<std::string>{path.substr(0, path.find('\n')), "--port", std::to_string(port_), "--bind",
+                                   "127.0.0.1", "--dir", dir.string(), "--save", "", "--appendonly", "no",
+                                   "--daemonize", "no"},
           dir / "redis.log");
       const auto t0 = std::chrono::steady_clock::now();
       while (child_->running() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
         try {
           RedisConnection c(address(), 1.0);
           if (c.command({"PING"}).str == "PONG") return;
-        } catch (const std::exception&) {
-        }
+        } catch (const std::exception&) {}
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       child_.reset();

@@ -65,7 +65,8 @@ TEST_CASE("aiw bind: bone meshes are the sources and a muscle's beta pushes a bo
   const fs::path hard = make_anatomy("beta3", 3.0, {-0.3, -0.3, 0.8}, {0.3, 0.3, 4.0});
   const std::string out0 = (plain / "out.glb").string(), out3 = (hard / "out.glb").string();
   const std::string rep = (hard / "report.json").string();
-  aiw::test::CommandResult r = run("bind " + kSkin + " -o " + out0 + " --resolution 64 -q --anatomy " + (plain / "anatomy.json").string());
+  aiw::test::CommandResult r =
+      run("bind " + kSkin + " -o " + out0 + " --resolution 64 -q --anatomy " + (plain / "anatomy.json").string());
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   r = run("bind " + kSkin + " -o " + out3 + " --resolution 64 -q --anatomy " + (hard / "anatomy.json").string() +
@@ -91,7 +92,8 @@ TEST_CASE("aiw bind: bone meshes are the sources and a muscle's beta pushes a bo
 TEST_CASE("aiw bind: a bone mesh outside the skin is an error naming the bone", "[aiw]") {
   const fs::path dir = make_anatomy("outside", 1.0, {-0.3, -0.3, 8.0}, {0.3, 0.3, 9.0});
   const std::string out = (dir / "out.glb").string();
-  const aiw::test::CommandResult r = run("bind " + kSkin + " -o " + out + " --resolution 64 -q --anatomy " + (dir / "anatomy.json").string());
+  const aiw::test::CommandResult r =
+      run("bind " + kSkin + " -o " + out + " --resolution 64 -q --anatomy " + (dir / "anatomy.json").string());
   CHECK(r.exit_code == 3);
   CHECK(r.output.find("'Upper'") != std::string::npos);
   CHECK(r.output.find("outside the skin") != std::string::npos);
@@ -101,8 +103,8 @@ TEST_CASE("aiw bind: a bone mesh outside the skin is an error naming the bone", 
 TEST_CASE("aiw bind: a bone mesh inside the skin's box but in no voxel of it is refused", "[aiw]") {
   // a thin box outside the cylinder's surface but inside its bounding box corner
   const fs::path dir = make_anatomy("corner", 1.0, {0.85, 0.85, 1.0}, {1.0, 1.0, 2.0});
-  const aiw::test::CommandResult r = run("bind " + kSkin + " -o " + (dir / "out.glb").string() + " --resolution 64 -q --anatomy " +
-                    (dir / "anatomy.json").string());
+  const aiw::test::CommandResult r = run("bind " + kSkin + " -o " + (dir / "out.glb").string() +
+                                         " --resolution 64 -q --anatomy " + (dir / "anatomy.json").string());
   CHECK(r.exit_code == 3);
   CHECK(r.output.find("'Upper'") != std::string::npos);
 }

@@ -48,8 +48,9 @@ TEST_CASE("anatomic distance: Dijkstra equals brute force on random grids with r
     std::vector<VoxelClass> cls(g.count());
     std::vector<uint64_t> masks(g.count());
     for (int64_t i = 0; i < g.count(); ++i) {
-      cls[i] = (on_border(g, g.coord(i)) || rng() % 4 == 0) ? VoxelClass::Exterior
-                                          : ((rng() % 2) ? VoxelClass::Interior : VoxelClass::Boundary);
+      cls[i] = (on_border(g, g.coord(i)) || rng() % 4 == 0)
+                   ? VoxelClass::Exterior
+                   : ((rng() % 2) ? VoxelClass::Interior : VoxelClass::Boundary);
     }
     for (auto& m : masks) m = rng() % 3 == 0 ? (rng() % 8) : 0;  // 3 muscles, overlapping
     MuscleClasses classes;

@@ -72,7 +72,8 @@ TEST_CASE("the template ships every catalog part, its skeleton and the credit li
   for (const auto& p : t.parts) triangles += p.mesh.triangles.size();
   CHECK(bytes < 3u * 1024 * 1024);
   CHECK(triangles > 30000);
-  for (const char* j : {"hip_r", "knee_l", "ankle_r", "gh_l", "elbow_r", "wrist_l", "sc_r", "ac_l", "neck_base", "head", "t12"})
+  for (const char* j :
+       {"hip_r", "knee_l", "ankle_r", "gh_l", "elbow_r", "wrist_l", "sc_r", "ac_l", "neck_base", "head", "t12"})
     CHECK(t.joints.count(j) == 1);
   // The skeleton is anatomically ordered: hips below the shoulders, knees below the hips, right at -X.
   CHECK(t.joint("knee_r").z < t.joint("hip_r").z);
@@ -80,8 +81,8 @@ TEST_CASE("the template ships every catalog part, its skeleton and the credit li
   CHECK(t.joint("gh_r").x < 0);
   CHECK(t.joint("sc_r").x > t.joint("ac_r").x);
   const std::string readme = read_file(fs::path(default_template_dir()) / "README.md");
-  CHECK(readme.find("BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan") !=
-        std::string::npos);
+  CHECK(readme.find("BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike "
+                    "2.1 Japan") != std::string::npos);
   CHECK(fs::exists(fs::path(default_template_dir()) / "LICENSE"));
 }
 
@@ -142,9 +143,12 @@ TEST_CASE("the fit puts each template bone inside the right limb of a capsule hu
     const char* to;
     double radius;
   };
-  const Expect expect[] = {{"right_humerus", "RightArm", "RightForeArm", 0.09}, {"left_humerus", "LeftArm", "LeftForeArm", 0.09},
-                           {"right_forearm", "RightForeArm", "RightHand", 0.075}, {"left_femur", "LeftUpLeg", "LeftLeg", 0.12},
-                           {"right_femur", "RightUpLeg", "RightLeg", 0.12}, {"right_shank", "RightLeg", "RightFoot", 0.10},
+  const Expect expect[] = {{"right_humerus", "RightArm", "RightForeArm", 0.09},
+                           {"left_humerus", "LeftArm", "LeftForeArm", 0.09},
+                           {"right_forearm", "RightForeArm", "RightHand", 0.075},
+                           {"left_femur", "LeftUpLeg", "LeftLeg", 0.12},
+                           {"right_femur", "RightUpLeg", "RightLeg", 0.12},
+                           {"right_shank", "RightLeg", "RightFoot", 0.10},
                            {"left_shank", "LeftLeg", "LeftFoot", 0.10}};
   for (const auto& e : expect) {
     INFO(e.bone);
@@ -158,7 +162,8 @@ TEST_CASE("the fit puts each template bone inside the right limb of a capsule hu
     size_t beyond = 0;
     for (const auto& t : m->mesh.triangles) {
       const glm::dvec3 c = (glm::dvec3(m->mesh.positions[t.x]) + glm::dvec3(m->mesh.positions[t.y]) +
-                            glm::dvec3(m->mesh.positions[t.z])) / 3.0;
+                            glm::dvec3(m->mesh.positions[t.z])) /
+                           3.0;
       beyond += glm::dot(c - p[e.from], d) > glm::dot(d, d) * (1 + 1e-9);
     }
     CHECK(beyond == 0);
@@ -218,7 +223,8 @@ TEST_CASE("a --map file sets roles by hand and names unknown joints", "[anatomy-
   apply_map_file(doc.skins[0], (dir / "map.json").string(), roles);
   CHECK(roles.at("upper_arm_r") == std::vector<int>{6});
   write_file(dir / "bad.json", R"({"aiw_joint_map": 1, "joints": {"upper_arm_r": "RightArm"}})");
-  const std::string e = what([&] { apply_map_file(doc.skins[0], (dir / "bad.json").string(), roles); }, ErrorKind::Input);
+  const std::string e =
+      what([&] { apply_map_file(doc.skins[0], (dir / "bad.json").string(), roles); }, ErrorKind::Input);
   CHECK(e.find("'RightArm' is not a joint of the skin") != std::string::npos);
 }
 
@@ -236,9 +242,10 @@ TEST_CASE("the fit is deterministic", "[anatomy-fit]") {
 TEST_CASE("aiw bind --anatomy auto fits and binds a humanoid, and refuses a quadruped", "[anatomy-fit][cli]") {
   TempDir dir;
   const std::string cesium = data_path("rigged/khronos-CesiumMan/CesiumMan.glb").string();
-  const CommandResult ok = run_aiw("bind " + shell_quote(cesium) + " -o " + shell_quote((dir / "out.glb").string()) +
-                                   " --anatomy auto --resolution 64 --device cpu --report " + shell_quote((dir / "r.json").string()) +
-                                   " --fit-dir " + shell_quote((dir / "fit").string()));
+  const CommandResult ok =
+      run_aiw("bind " + shell_quote(cesium) + " -o " + shell_quote((dir / "out.glb").string()) +
+              " --anatomy auto --resolution 64 --device cpu --report " + shell_quote((dir / "r.json").string()) +
+              " --fit-dir " + shell_quote((dir / "fit").string()));
   INFO(ok.output);
   REQUIRE(ok.exit_code == 0);
   const auto rep = nlohmann::json::parse(read_file(dir / "r.json"));
@@ -255,7 +262,8 @@ TEST_CASE("aiw bind --anatomy auto fits and binds a humanoid, and refuses a quad
   CHECK_FALSE(fs::exists(dir / "fox.glb"));
 }
 
-TEST_CASE("aiw anatomy fit writes a manifest that --anatomy reads, and a humanoid's arm can be raised", "[anatomy-fit][cli]") {
+TEST_CASE("aiw anatomy fit writes a manifest that --anatomy reads, and a humanoid's arm can be raised",
+          "[anatomy-fit][cli]") {
   TempDir dir;
   const std::string farmer = data_path("rigged/quaternius-MenFarmer/Farmer.glb").string();
   const CommandResult r = run_aiw("anatomy fit " + shell_quote(farmer) + " -o " + shell_quote((dir / "fit").string()) +
@@ -271,7 +279,8 @@ TEST_CASE("aiw anatomy fit writes a manifest that --anatomy reads, and a humanoi
   CHECK(a.bones.size() >= 15);
   INFO((a.warnings.empty() ? std::string() : a.warnings[0]));
   CHECK(a.warnings.empty());
-  const CommandResult pose = run_aiw("anatomy raise-arm " + shell_quote(farmer) + " -o " + shell_quote((dir / "pose.json").string()));
+  const CommandResult pose =
+      run_aiw("anatomy raise-arm " + shell_quote(farmer) + " -o " + shell_quote((dir / "pose.json").string()));
   REQUIRE(pose.exit_code == 0);
   CHECK(pose.output.find("Shoulder.R") != std::string::npos);
   CHECK(pose.output.find("UpperArm.R") != std::string::npos);

@@ -49,7 +49,8 @@ std::string cube_obj(double cx, double cy, double cz, double h, int base = 0) {
   for (int i = 0; i < 8; ++i)
     s << "v " << cx + ((i & 1) ? h : -h) << " " << cy + ((i & 2) ? h : -h) << " " << cz + ((i & 4) ? h : -h) << "\n";
   const int faces[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5}, {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
-  for (const auto& q : faces) s << "f " << q[0] + base << " " << q[1] + base << " " << q[2] + base << " " << q[3] + base << "\n";
+  for (const auto& q : faces)
+    s << "f " << q[0] + base << " " << q[1] + base << " " << q[2] + base << " " << q[3] + base << "\n";
   return s.str();
 }
 
@@ -254,8 +255,7 @@ TEST_CASE("obj: a 60k-triangle file loads quickly", "[anatomy]") {
 // ---------------------------------------------------------------------------------------------
 // Presets
 
-TEST_CASE("beta presets: seed-table-1 is Table 1 with columns Clavicle, Scapula, Humerus and Thorax 0",
-          "[anatomy]") {
+TEST_CASE("beta presets: seed-table-1 is Table 1 with columns Clavicle, Scapula, Humerus and Thorax 0", "[anatomy]") {
   REQUIRE(aiw::beta_preset_names() == std::vector<std::string>{"seed-table-1", "full-body"});
   const aiw::BetaPreset* p = aiw::find_beta_preset("Seed-Table-1");
   REQUIRE(p != nullptr);
@@ -377,16 +377,16 @@ TEST_CASE("anatomy manifest: without a preset every beta not given is 0", "[anat
   const aiw::Anatomy a = f.load();
   for (size_t b = 0; b < a.bones.size(); ++b)
     for (size_t m = 0; m < a.muscles.size(); ++m)
-      CHECK(a.beta[b][m] == ((int(b) == bone_index(a, "Humerus") && int(m) == muscle_index(a, "Trapezius")) ? 1.0 : 0.0));
+      CHECK(a.beta[b][m] ==
+            ((int(b) == bone_index(a, "Humerus") && int(m) == muscle_index(a, "Trapezius")) ? 1.0 : 0.0));
 }
 
 TEST_CASE("anatomy manifest: the keep clip keeps only the x<0 half of a mesh spanning both sides", "[anatomy]") {
   Fixture f;
   // Left cube, one stray vertex, right cube (its faces after the 9 vertices before it).
   f.dir.write("muscles/both_sides.obj", cube_obj(-100, 0, 1300, 10) + "v 0 0 0\n" + cube_obj(100, 0, 1300, 10, 9));
-  f.manifest["muscles"][1] = {{"name", "Trapezius"},
-                              {"meshes", {"muscles/both_sides.obj"}},
-                              {"keep", {{"axis", "x"}, {"max", 0.0}}}};
+  f.manifest["muscles"][1] = {
+      {"name", "Trapezius"}, {"meshes", {"muscles/both_sides.obj"}}, {"keep", {{"axis", "x"}, {"max", 0.0}}}};
   const aiw::Anatomy a = f.load();
   const auto& m = a.muscles[muscle_index(a, "Trapezius")];
   CHECK(m.mesh.triangles.size() == 12);
@@ -419,7 +419,8 @@ TEST_CASE("anatomy manifest: a bone can be a mesh node of the input glTF, with i
   model.bufferViews = {pv, iv};
   tinygltf::Accessor pa, ia;
   pa.bufferView = 0, pa.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT, pa.type = TINYGLTF_TYPE_VEC3, pa.count = 4;
-  ia.bufferView = 1, ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, ia.type = TINYGLTF_TYPE_SCALAR, ia.count = 6;
+  ia.bufferView = 1, ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, ia.type = TINYGLTF_TYPE_SCALAR,
+  ia.count = 6;
   model.accessors = {pa, ia};
   tinygltf::Primitive prim;
   prim.attributes["POSITION"] = 0;
@@ -611,7 +612,8 @@ TEST_CASE("anatomy manifest: each bad input throws an Input error naming the ent
     CHECK(contains(f.load_error(), "transform.rotation"));
   }
   SECTION("a matrix and a translation together") {
-    f.manifest["transform"] = {{"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}}, {"translation", {0, 0, 0}}};
+    f.manifest["transform"] = {{"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}},
+                               {"translation", {0, 0, 0}}};
     CHECK(contains(f.load_error(), "transform"));
   }
   SECTION("a missing manifest") {

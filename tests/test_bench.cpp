@@ -41,9 +41,9 @@ TEST_CASE("aiw_bench times every stage on both paths and writes matching JSON an
   CHECK(again.exit_code == 0);
   CHECK(read_file(dir / "again.md") == md);
   // a run compared with itself: every case in both, every speedup exactly 1
-  const CommandResult cmp = run_bench("--compare " + shell_quote((dir / "b.json").string()) + " " +
-                                      shell_quote((dir / "b.json").string()) + " --json " +
-                                      shell_quote((dir / "cmp.json").string()));
+  const CommandResult cmp =
+      run_bench("--compare " + shell_quote((dir / "b.json").string()) + " " + shell_quote((dir / "b.json").string()) +
+                " --json " + shell_quote((dir / "cmp.json").string()));
   INFO(cmp.output);
   REQUIRE(cmp.exit_code == 0);
   CHECK(cmp.output.find("two runs compared") != std::string::npos);
@@ -109,9 +109,9 @@ TEST_CASE("aiw_bench times every stage on both paths and writes matching JSON an
 TEST_CASE("aiw_bench binds an anatomy model with AIW and times its anatomy voxelization", "[bench]") {
   TempDir dir("aiw-bench");
   const std::string ex = std::string(AIW_SOURCE_DIR) + "/examples/shoulder/";
-  const CommandResult r = run_bench("--runs 1 --resolutions 24 --device cpu --json " +
-                                    shell_quote((dir / "b.json").string()) + " --anatomy " +
-                                    shell_quote(ex + "shoulder.anatomy.json") + " " + shell_quote(ex + "shoulder.glb"));
+  const CommandResult r =
+      run_bench("--runs 1 --resolutions 24 --device cpu --json " + shell_quote((dir / "b.json").string()) +
+                " --anatomy " + shell_quote(ex + "shoulder.anatomy.json") + " " + shell_quote(ex + "shoulder.glb"));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const nlohmann::json doc = nlohmann::json::parse(read_file(dir / "b.json"));

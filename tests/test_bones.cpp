@@ -1,4 +1,5 @@
-// Tests of the skeleton-to-bones rules (docs/method.md, "Bones from a glTF skeleton (GVB mode)") and of the bind-pose repair.
+// Tests of the skeleton-to-bones rules (docs/method.md, "Bones from a glTF skeleton (GVB mode)") and of the bind-pose
+// repair.
 #include <catch2/catch.hpp>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
@@ -30,7 +31,8 @@ Skin chain_skin() {
 
 BindPose pose_of(const Skin& s) {
   BindPose p;
-  for (const auto& j : s.joints) p.position.push_back(glm::dvec3(j.rest_world[3])), p.bind_world.push_back(j.rest_world);
+  for (const auto& j : s.joints)
+    p.position.push_back(glm::dvec3(j.rest_world[3])), p.bind_world.push_back(j.rest_world);
   return p;
 }
 
@@ -143,7 +145,8 @@ TEST_CASE("bind pose: consistent inverse bind matrices are kept as they are", "[
   CHECK(glm::length(p.position[1] - glm::dvec3(m * glm::dvec4(0, 1, 0, 1))) < 1e-9);
 }
 
-TEST_CASE("bind pose: a consistent matrix that disagrees with a posed rest pose is trusted (trust-bind-matrices)", "[bones]") {
+TEST_CASE("bind pose: a consistent matrix that disagrees with a posed rest pose is trusted (trust-bind-matrices)",
+          "[bones]") {
   Skin s = chain_skin();
   // the file's rest pose has 'tip' moved (an animation frame), its inverse bind matrix is a real one
   s.joints[2].rest_world = glm::translate(glm::dmat4(1.0), glm::dvec3(1.5, 2, 0));
@@ -245,7 +248,8 @@ TEST_CASE("bones: the file's bone axis is found and extends joints with no child
   std::vector<glm::dmat4> frames(3, glm::dmat4(1.0));
   CHECK_FALSE(detect_bone_axis(frames, {{glm::dvec3(0, 1, 0)}, {glm::dvec3(0, 1, 0)}, {}}).found);
   CHECK_FALSE(detect_bone_axis(frames, {{glm::dvec3(0, 1, 0)}, {glm::dvec3(0, 1, 0)}, {glm::dvec3(1, 0, 0)}}).found);
-  CHECK(detect_bone_axis(frames, {{glm::dvec3(0, -1, 0)}, {glm::dvec3(0, -2, 0)}, {glm::dvec3(0, -1, 0)}}).name() == "-Y");
+  CHECK(detect_bone_axis(frames, {{glm::dvec3(0, -1, 0)}, {glm::dvec3(0, -2, 0)}, {glm::dvec3(0, -1, 0)}}).name() ==
+        "-Y");
 }
 
 TEST_CASE("rig rules: --disable-rules names are checked", "[bones]") {

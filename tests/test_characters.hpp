@@ -47,8 +47,10 @@ inline CharacterPart box_part(const glm::vec3& lo, const glm::vec3& hi, int n, i
       for (int i = 0; i < n; ++i)
         for (int k = 0; k < n; ++k) {
           const uint32_t a = base + uint32_t(i * (n + 1) + k), b = a + uint32_t(n + 1), c = b + 1, d = a + 1;
-          if (side) p.indices.insert(p.indices.end(), {a, b, c, a, c, d});
-          else p.indices.insert(p.indices.end(), {a, c, b, a, d, c});
+          if (side)
+            p.indices.insert(p.indices.end(), {a, b, c, a, c, d});
+          else
+            p.indices.insert(p.indices.end(), {a, c, b, a, d, c});
         }
     }
   return p;
@@ -80,16 +82,21 @@ struct Character {
     j["accessors"] = nlohmann::json::array();
     auto accessor = [&](const void* data, size_t bytes, int component, size_t count, const char* type) {
       j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", put(data, bytes)}, {"byteLength", bytes}});
-      j["accessors"].push_back({{"bufferView", j["bufferViews"].size() - 1}, {"componentType", component},
-                                {"count", count}, {"type", type}});
+      j["accessors"].push_back({{"bufferView", j["bufferViews"].size() - 1},
+                                {"componentType", component},
+                                {"count", count},
+                                {"type", type}});
       return int(j["accessors"].size()) - 1;
     };
     nlohmann::json nodes_j = nlohmann::json::array(), roots = nlohmann::json::array();
     for (size_t n = 0; n < nodes.size(); ++n) {
-      const glm::dvec3 t = nodes[n].world - (nodes[n].parent >= 0 ? nodes[size_t(nodes[n].parent)].world : glm::dvec3(0));
+      const glm::dvec3 t =
+          nodes[n].world - (nodes[n].parent >= 0 ? nodes[size_t(nodes[n].parent)].world : glm::dvec3(0));
       nodes_j.push_back({{"name", nodes[n].name}, {"translation", {t.x, t.y, t.z}}});
-      if (nodes[n].parent >= 0) nodes_j[size_t(nodes[n].parent)]["children"].push_back(n);
-      else roots.push_back(n);
+      if (nodes[n].parent >= 0)
+        nodes_j[size_t(nodes[n].parent)]["children"].push_back(n);
+      else
+        roots.push_back(n);
     }
     for (const auto& s : skins) {
       std::vector<float> ibm;
@@ -115,8 +122,9 @@ struct Character {
       for (size_t v = 0; v < nv; ++v) weights[v * 4] = part.stored_weight;
       const int ja = accessor(joints.data(), joints.size(), 5121, nv, "VEC4");
       const int wa = accessor(weights.data(), weights.size() * 4, 5126, nv, "VEC4");
-      j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"JOINTS_0", ja}, {"WEIGHTS_0", wa}}},
-                                              {"indices", idx}}}}});
+      j["meshes"].push_back(
+          {{"primitives",
+            {{{"attributes", {{"POSITION", pos}, {"JOINTS_0", ja}, {"WEIGHTS_0", wa}}}, {"indices", idx}}}}});
       nodes_j.push_back({{"name", "part" + std::to_string(p)}, {"mesh", p}, {"skin", part.skin}});
       roots.push_back(nodes_j.size() - 1);
     }

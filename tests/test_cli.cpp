@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "io/gltf_io.hpp"
-#include "test_util.hpp"
 #include "test_gpu_context.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace aiw;
@@ -89,7 +89,8 @@ TEST_CASE("cli: aiw bind with default settings binds every bundled model", "[cli
     if (stem == "RobotExpressive") {  // a joint far from the skinned hands gets no weight, and the report says why
       bool named = false;
       for (const auto& j : rep["skins"][0]["joints"])
-        named |= j["name"] == "Hips" && j["role"] == "far outside the skin" && j["rule"].get<std::string>().find("far-joints") == 0;
+        named |= j["name"] == "Hips" && j["role"] == "far outside the skin" &&
+                 j["rule"].get<std::string>().find("far-joints") == 0;
       CHECK(named);
     }
   }
@@ -99,7 +100,7 @@ TEST_CASE("cli: eight influences go to JOINTS_1/WEIGHTS_1, six neighbours work",
   const fs::path dir = scratch("k8");
   const std::string out = (dir / "fig.glb").string();
   const aiw::test::CommandResult r = run("bind " + model("khronos-RiggedFigure/RiggedFigure.glb") + " -o " + out +
-                    " --resolution 64 --max-influences 8 --prune 0 --neighbors 6 -q");
+                                         " --resolution 64 --max-influences 8 --prune 0 --neighbors 6 -q");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const GltfDocument doc = load_gltf(out);
@@ -113,9 +114,12 @@ TEST_CASE("cli: eight influences go to JOINTS_1/WEIGHTS_1, six neighbours work",
 TEST_CASE("cli: a bind against the artist's weights scores close to them", "[cli]") {
   const fs::path dir = scratch("compare");
   const std::string out = (dir / "simple.glb").string();
-  REQUIRE(run("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out + " --resolution 64 -q").exit_code == 0);
+  REQUIRE(
+      run("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out + " --resolution 64 -q").exit_code ==
+      0);
   const std::string json = (dir / "score.json").string();
-  const aiw::test::CommandResult r = run("compare " + model("khronos-RiggedSimple/RiggedSimple.glb") + " " + out + " --json " + json);
+  const aiw::test::CommandResult r =
+      run("compare " + model("khronos-RiggedSimple/RiggedSimple.glb") + " " + out + " --json " + json);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   std::ifstream jf(json);
@@ -147,16 +151,19 @@ TEST_CASE("cli: bad input exits non-zero with a clear message and writes nothing
     CHECK(r.output.find("cut.glb") != std::string::npos);
   }
   SECTION("an output folder that does not exist is an output error") {
-    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "no/such/out.glb").string());
+    const aiw::test::CommandResult r =
+        run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "no/such/out.glb").string());
     CHECK(r.exit_code == 5);
     CHECK(!fs::exists(dir / "no"));
   }
   SECTION("an output that is not .glb or .gltf is a usage error") {
-    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
+    const aiw::test::CommandResult r =
+        run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
     CHECK(r.exit_code == 2);
   }
   SECTION("joints that exclude every bone make the bind fail") {
-    const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");
+    const aiw::test::CommandResult r =
+        run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");
     CHECK(r.exit_code == 4);
     CHECK(r.output.find("no joint can carry weight") != std::string::npos);
   }
@@ -173,7 +180,8 @@ TEST_CASE("cli: --verify proves the Vulkan path equal to the CPU reference on ev
     const std::string stem = fs::path(m).stem().string();
     const std::string gpu = (dir / (stem + ".gpu.glb")).string(), cpu = (dir / (stem + ".cpu.glb")).string();
     const std::string report = (dir / (stem + ".json")).string();
-    aiw::test::CommandResult r = run("bind " + model(m) + " -o " + gpu + " --resolution 96 --device gpu --verify -q --report " + report);
+    aiw::test::CommandResult r =
+        run("bind " + model(m) + " -o " + gpu + " --resolution 96 --device gpu --verify -q --report " + report);
     INFO(m << "\n" << r.output);
     REQUIRE(r.exit_code == 0);
     std::ifstream rf(report);
@@ -189,14 +197,15 @@ TEST_CASE("cli: --verify proves the Vulkan path equal to the CPU reference on ev
   }
 }
 
-TEST_CASE("cli: every game character of the dev set binds on both paths, the same bytes, validator-clean", "[cli][gpu]") {
+TEST_CASE("cli: every game character of the dev set binds on both paths, the same bytes, validator-clean",
+          "[cli][gpu]") {
   // The twelve Quaternius models (IK rigs, outfits in several skins, thin legs, NaN stored weights) at a test
   // resolution; the defaults (256) are measured by tools/devset.js and in the README.
   const fs::path dir = scratch("game");
   const bool gpu = aiw::test::gpu_test_context() != nullptr;
-  for (const std::string m : {"Wolf/Wolf", "Deer/Deer", "Alpaca/Alpaca", "Trex/Trex", "Velociraptor/Velociraptor",
-                              "Spider/Spider", "Wasp/Wasp", "MenFarmer/Farmer", "MenSwat/Swat", "WomenWitch/Witch",
-                              "WomenMedieval/Medieval", "Leela/Leela"}) {
+  for (const std::string m :
+       {"Wolf/Wolf", "Deer/Deer", "Alpaca/Alpaca", "Trex/Trex", "Velociraptor/Velociraptor", "Spider/Spider",
+        "Wasp/Wasp", "MenFarmer/Farmer", "MenSwat/Swat", "WomenWitch/Witch", "WomenMedieval/Medieval", "Leela/Leela"}) {
     const std::string in = model("quaternius-" + m + ".glb"), stem = fs::path(m).filename().string();
     const std::string cpu = (dir / (stem + ".cpu.glb")).string(), gpu_out = (dir / (stem + ".gpu.glb")).string();
     aiw::test::CommandResult r = run("bind " + in + " -o " + cpu + " --resolution 64 --device cpu -q");
@@ -216,7 +225,7 @@ TEST_CASE("cli: every game character of the dev set binds on both paths, the sam
 
 TEST_CASE("cli: --verify needs the Vulkan path", "[cli]") {
   const aiw::test::CommandResult r = run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " +
-                    (scratch("verify-cpu") / "x.glb").string() + " --device cpu --verify");
+                                         (scratch("verify-cpu") / "x.glb").string() + " --device cpu --verify");
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--verify") != std::string::npos);
 }
@@ -225,7 +234,7 @@ TEST_CASE("cli: a grid too large for the device fails at once, naming what it ne
   if (!aiw::test::gpu_test_context()) return;
   const fs::path out = scratch("too-large") / "big.glb";
   const aiw::test::CommandResult r = run("bind " + model("khronos-CesiumMan/CesiumMan.glb") + " -o " + out.string() +
-                    " --resolution 2048 --device gpu -q");
+                                         " --resolution 2048 --device gpu -q");
   INFO(r.output);
   CHECK(r.exit_code == 6);
   CHECK(r.output.find("MiB") != std::string::npos);
@@ -233,8 +242,7 @@ TEST_CASE("cli: a grid too large for the device fails at once, naming what it ne
   CHECK(!fs::exists(out));
 }
 
-TEST_CASE("cli: without a Vulkan loader aiw binds on the CPU, and says why the device commands cannot run",
-          "[cli]") {
+TEST_CASE("cli: without a Vulkan loader aiw binds on the CPU, and says why the device commands cannot run", "[cli]") {
   // aiw opens the loader at run time (src/vk/vk_api.hpp); AIW_VULKAN_LIBRARY names one that is not there.
   const std::string env = "AIW_VULKAN_LIBRARY=/nonexistent/libvulkan.so.1 ";
   const fs::path out = scratch("no-loader") / "out.glb";
@@ -246,7 +254,8 @@ TEST_CASE("cli: without a Vulkan loader aiw binds on the CPU, and says why the d
   CHECK(r.output.find("apt-get install libvulkan1") != std::string::npos);
   CHECK(fs::exists(out));
   const fs::path out2 = scratch("no-loader") / "gpu.glb";
-  const auto g = aiw("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out2.string() + " --device gpu");
+  const auto g =
+      aiw("bind " + model("khronos-RiggedSimple/RiggedSimple.glb") + " -o " + out2.string() + " --device gpu");
   INFO(g.output);
   CHECK(g.exit_code == 6);
   CHECK(g.output.find("/nonexistent/libvulkan.so.1 cannot be opened") != std::string::npos);

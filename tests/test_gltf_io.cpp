@@ -48,7 +48,8 @@ std::vector<unsigned char> image_bytes(const tinygltf::Model& model, size_t i) {
   if (image.bufferView < 0) return image.image;
   const tinygltf::BufferView& view = model.bufferViews[image.bufferView];
   const auto& data = model.buffers[view.buffer].data;
-  return {data.begin() + std::ptrdiff_t(view.byteOffset), data.begin() + std::ptrdiff_t(view.byteOffset + view.byteLength)};
+  return {data.begin() + std::ptrdiff_t(view.byteOffset),
+          data.begin() + std::ptrdiff_t(view.byteOffset + view.byteLength)};
 }
 
 struct ValidatorReport {
@@ -139,7 +140,8 @@ void require_same_scene(const tinygltf::Model& a, const tinygltf::Model& b) {
   CHECK(a.extensionsRequired == b.extensionsRequired);
 }
 
-void require_same_primitives(const GltfDocument& a, const GltfDocument& b, const std::vector<PrimitiveInfluences>& written) {
+void require_same_primitives(const GltfDocument& a, const GltfDocument& b,
+                             const std::vector<PrimitiveInfluences>& written) {
   REQUIRE(a.primitives.size() == b.primitives.size());
   for (size_t i = 0; i < a.primitives.size(); ++i) {
     const SkinnedPrimitive &x = a.primitives[i], &y = b.primitives[i];
@@ -229,7 +231,8 @@ TinyGltf tiny_gltf(const std::vector<float>& xyz, const std::vector<uint16_t>& i
   size_t index_offset = g.bin.size();
   append_raw(g.bin, indices);
   std::vector<float> lo(3, INFINITY), hi(3, -INFINITY);
-  for (size_t i = 0; i < xyz.size(); ++i) lo[i % 3] = std::min(lo[i % 3], xyz[i]), hi[i % 3] = std::max(hi[i % 3], xyz[i]);
+  for (size_t i = 0; i < xyz.size(); ++i)
+    lo[i % 3] = std::min(lo[i % 3], xyz[i]), hi[i % 3] = std::max(hi[i % 3], xyz[i]);
   auto& j = g.json;
   j["asset"] = {{"version", "2.0"}};
   j["scene"] = 0;
@@ -241,12 +244,18 @@ TinyGltf tiny_gltf(const std::vector<float>& xyz, const std::vector<uint16_t>& i
   }
   nlohmann::json primitive = {{"attributes", {{"POSITION", 0}}}, {"mode", mode}};
   j["bufferViews"] = {{{"buffer", 0}, {"byteLength", xyz.size() * 4}, {"target", 34962}}};
-  j["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", xyz.size() / 3}, {"type", "VEC3"},
-                     {"min", lo}, {"max", hi}}};
+  j["accessors"] = {{{"bufferView", 0},
+                     {"componentType", 5126},
+                     {"count", xyz.size() / 3},
+                     {"type", "VEC3"},
+                     {"min", lo},
+                     {"max", hi}}};
   if (!indices.empty()) {
     primitive["indices"] = 1;
-    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", index_offset}, {"byteLength", indices.size() * 2}, {"target", 34963}});
-    j["accessors"].push_back({{"bufferView", 1}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}});
+    j["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", index_offset}, {"byteLength", indices.size() * 2}, {"target", 34963}});
+    j["accessors"].push_back(
+        {{"bufferView", 1}, {"componentType", 5123}, {"count", indices.size()}, {"type", "SCALAR"}});
   }
   j["meshes"] = {{{"name", "tiny"}, {"primitives", {primitive}}}};
   return g;
@@ -290,16 +299,23 @@ TEST_CASE("gltf: every bundled model loads with the skins and skinned primitives
       {"quaternius-Alpaca", "Alpaca.glb", {46}, {94, 2404, 1344, 76, 180, 52, 6}},
       {"quaternius-Deer", "Deer.glb", {46}, {828, 2654, 156, 366, 160, 100, 12}},
       {"quaternius-Leela", "Leela.glb", {17}, {3163}},
-      {"quaternius-MenFarmer", "Farmer.glb", {49, 49, 49, 49}, {1060, 4862, 576, 256, 1862, 464, 304, 606, 512, 328, 128, 48}},
+      {"quaternius-MenFarmer",
+       "Farmer.glb",
+       {49, 49, 49, 49},
+       {1060, 4862, 576, 256, 1862, 464, 304, 606, 512, 328, 128, 48}},
       {"quaternius-MenSwat", "Swat.glb", {49, 49, 49, 49}, {2780, 2086, 1384, 1102, 1834, 1218, 268, 1448, 2131}},
       {"quaternius-Spider", "Spider.glb", {39}, {3925, 1536}},
       {"quaternius-Trex", "Trex.glb", {29}, {652, 272, 1976, 280, 316}},
       {"quaternius-Velociraptor", "Velociraptor.glb", {29}, {264, 2032, 280}},
       {"quaternius-Wasp", "Wasp.glb", {29}, {5423, 480, 1073, 496}},
       {"quaternius-Wolf", "Wolf.glb", {51}, {2642, 1282, 32, 38}},
-      {"quaternius-WomenMedieval", "Medieval.glb", {51, 51, 51, 51},
+      {"quaternius-WomenMedieval",
+       "Medieval.glb",
+       {51, 51, 51, 51},
        {822, 536, 776, 3740, 136, 456, 64, 1104, 610, 128, 2176, 1218, 786, 360}},
-      {"quaternius-WomenWitch", "Witch.glb", {51, 51, 51, 51},
+      {"quaternius-WomenWitch",
+       "Witch.glb",
+       {51, 51, 51, 51},
        {1306, 3892, 394, 70, 368, 674, 192, 4684, 48, 306, 134, 688, 1188}},
   };
   for (const Expected& e : expected) {
@@ -397,7 +413,8 @@ TEST_CASE("gltf: every bundled model survives a round trip with its own weights"
       GltfDocument back = load_gltf(out.string());
       require_same_primitives(doc, back, written);
       require_same_scene(doc.model, back.model);
-      for (const auto& p : back.primitives) CHECK(!has_attribute(back.model.meshes[p.mesh].primitives[p.primitive], "JOINTS_1"));
+      for (const auto& p : back.primitives)
+        CHECK(!has_attribute(back.model.meshes[p.mesh].primitives[p.primitive], "JOINTS_1"));
       require_valid(out, file);
       // Only the output (and, for .gltf, its .bin) is left: no temporary files.
       auto entries = dir.entries();
@@ -560,10 +577,14 @@ TEST_CASE("gltf: positions are decoded from strided, normalized-integer and spar
   j["bufferViews"] = {{{"buffer", 0}, {"byteLength", 24}, {"byteStride", 8}},
                       {{"buffer", 0}, {"byteOffset", 24}, {"byteLength", 1}},
                       {{"buffer", 0}, {"byteOffset", 28}, {"byteLength", 6}}};
-  j["accessors"] = {{{"bufferView", 0}, {"componentType", 5122}, {"normalized", true}, {"count", 3}, {"type", "VEC3"},
-                     {"sparse", {{"count", 1},
-                                 {"indices", {{"bufferView", 1}, {"componentType", 5121}}},
-                                 {"values", {{"bufferView", 2}}}}}}};
+  j["accessors"] = {
+      {{"bufferView", 0},
+       {"componentType", 5122},
+       {"normalized", true},
+       {"count", 3},
+       {"type", "VEC3"},
+       {"sparse",
+        {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5121}}}, {"values", {{"bufferView", 2}}}}}}};
   g.write(dir / "quantized.gltf");
   GltfDocument doc = load_gltf((dir / "quantized.gltf").string());
   const auto& p = doc.primitives[0].positions;
@@ -689,8 +710,7 @@ TEST_CASE("gltf: a node hierarchy with a cycle is an input error", "[gltf]") {
 TEST_CASE("gltf: a weighted joint index beyond the skin makes the row unusable, with one warning", "[gltf]") {
   TempDir dir("aiw-gltf");
   auto g = tiny_gltf(kQuad, {0, 1, 2}, 4);
-  add_influences(g, {0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
-                 {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
+  add_influences(g, {0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
   g.write(dir / "bad-joint.gltf");
   const GltfDocument doc = load_gltf((dir / "bad-joint.gltf").string());
   REQUIRE(doc.primitives[0].original_valid == std::vector<uint8_t>{1, 0, 1, 1});
@@ -713,8 +733,9 @@ TEST_CASE("gltf: NaN, negative and all-zero stored weights are counted in one wa
   CHECK(p.original_weights[3][0] == 0.5f);  // the last row is normalised
   int warned = 0;
   for (const auto& w : doc.warnings)
-    warned += w.find("1 with a NaN or infinite weight, 1 with a negative weight, 1 with all weights zero, 1 summing to "
-                     "0.5..0.5") != std::string::npos;
+    warned += w.find(
+                  "1 with a NaN or infinite weight, 1 with a negative weight, 1 with all weights zero, 1 summing to "
+                  "0.5..0.5") != std::string::npos;
   CHECK(warned == 1);
 }
 

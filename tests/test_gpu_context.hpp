@@ -43,8 +43,10 @@ inline VulkanContext* gpu_test_context() {
     WARN("no Vulkan device, GPU test skipped (AIW_ALLOW_NO_VULKAN=1): " << error);
     return nullptr;
   }
-  FAIL("no Vulkan device for the [gpu] tests: " << error << "\nInstall lavapipe: apt-get install mesa-vulkan-drivers "
-       "libvulkan1 vulkan-validationlayers, or set AIW_ALLOW_NO_VULKAN=1 to skip these tests");
+  FAIL("no Vulkan device for the [gpu] tests: "
+       << error
+       << "\nInstall lavapipe: apt-get install mesa-vulkan-drivers "
+          "libvulkan1 vulkan-validationlayers, or set AIW_ALLOW_NO_VULKAN=1 to skip these tests");
   return nullptr;
 }
 

@@ -51,7 +51,8 @@ Scene random_density(std::mt19937& rng, int n, double density, int muscles) {
   s.cls.assign(s.spec.count(), VoxelClass::Exterior);
   std::bernoulli_distribution keep(density);
   for (int64_t i = 0; i < s.spec.count(); ++i)
-    if (!on_border(s.spec, s.spec.coord(i)) && keep(rng)) s.cls[i] = rng() % 2 ? VoxelClass::Interior : VoxelClass::Boundary;
+    if (!on_border(s.spec, s.spec.coord(i)) && keep(rng))
+      s.cls[i] = rng() % 2 ? VoxelClass::Interior : VoxelClass::Boundary;
   finish(s, rng, muscles);
   return s;
 }
@@ -180,15 +181,15 @@ TEST_CASE("gpu distance: equals Dijkstra on random grids with random muscles", "
   std::mt19937 rng(2024);
   const int kinds = 5;
   for (int trial = 0; trial < 40; ++trial) {
-    const int n = 8 + int(rng() % 33);  // 8..40
+    const int n = 8 + int(rng() % 33);   // 8..40
     const int muscles = int(rng() % 4);  // 0..3
     Scene s;
     switch (trial % kinds) {
-      case 0: s = random_density(rng, n, 0.9, muscles); break;                 // dense
-      case 1: s = random_density(rng, n, 0.35, muscles); break;                // sparse, many islands
-      case 2: s = random_tubes(rng, n, 6, n * 20, muscles); break;             // narrow tubes
-      case 3: s = zigzag_walls(rng, std::max(n, 12), muscles); break;          // maze of walls
-      default: s = snake(std::min(n, 24), rng, muscles); break;                // one long path
+      case 0: s = random_density(rng, n, 0.9, muscles); break;         // dense
+      case 1: s = random_density(rng, n, 0.35, muscles); break;        // sparse, many islands
+      case 2: s = random_tubes(rng, n, 6, n * 20, muscles); break;     // narrow tubes
+      case 3: s = zigzag_walls(rng, std::max(n, 12), muscles); break;  // maze of walls
+      default: s = snake(std::min(n, 24), rng, muscles); break;        // one long path
     }
     if (s.graph.size() == 0) continue;
     const int neighbors = trial % 2 ? 6 : 26;
@@ -209,8 +210,8 @@ TEST_CASE("gpu distance: equals Dijkstra with both neighbourhoods on the same gr
   std::mt19937 rng(5);
   const Scene s = random_density(rng, 32, 0.7, 3);
   const auto costs = random_costs(rng, s, 3, 3);
-  const std::vector<std::vector<uint32_t>> sources = {random_sources(rng, s.graph, 1), random_sources(rng, s.graph, 40),
-                                                      {}};
+  const std::vector<std::vector<uint32_t>> sources = {
+      random_sources(rng, s.graph, 1), random_sources(rng, s.graph, 40), {}};
   for (int neighbors : {26, 6}) {
     const auto stats = require_equal(*ctx, s, neighbors, costs, sources);
     CHECK(stats.passes > 0);

@@ -6,13 +6,13 @@
 // Run: aiw_tests "[.bench]"  (prints to stdout)
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <sys/resource.h>
 #include <thread>
 
 #include "core/grid.hpp"
@@ -132,8 +132,7 @@ TEST_CASE("gpu distance bench: CesiumMan at 256, every bone, GPU against CPU Dij
             << "CPU Dijkstra, " << threads << " threads: " << best(cpu_wall) << " / " << median(cpu_wall)
             << " ms wall, " << best(cpu_time) << " / " << median(cpu_time) << " ms CPU time\n"
             << "GPU full fields: " << best(gpu_wall) << " / " << median(gpu_wall) << " ms wall, " << best(gpu_time)
-            << " / " << median(gpu_time) << " ms CPU time (first call, with pipeline creation: " << first_ms
-            << " ms)\n"
+            << " / " << median(gpu_time) << " ms CPU time (first call, with pipeline creation: " << first_ms << " ms)\n"
             << "GPU sampled at " << samples.size() << " voxels: " << best(sampled_wall) << " / " << median(sampled_wall)
             << " ms wall\n"
             << "GPU last run: " << stats.summary() << "\n"

@@ -6,10 +6,10 @@
 
 #include "core/error.hpp"
 #include "shaders/test_registry.hpp"
+#include "test_gpu_context.hpp"
 #include "vk/vk_buffer.hpp"
 #include "vk/vk_check.hpp"
 #include "vk/vk_pipeline.hpp"
-#include "test_gpu_context.hpp"
 
 using namespace aiw;
 

@@ -10,8 +10,8 @@
 #include "cpu/lbs.hpp"
 #include "gpu/lbs_gpu.hpp"
 #include "io/gltf_io.hpp"
-#include "rig/posing.hpp"
 #include "render/preview.hpp"
+#include "rig/posing.hpp"
 #include "test_gpu_context.hpp"
 #include "test_util.hpp"
 

@@ -30,8 +30,6 @@ using aiw::test::torus;
 using aiw::test::unit_grid;
 using aiw::test::uv_sphere;
 
-
-
 size_t count_of(const std::vector<VoxelClass>& c, VoxelClass k) { return size_t(std::count(c.begin(), c.end(), k)); }
 
 // How many voxels differ; names the first one that does.
@@ -43,8 +41,8 @@ size_t differing_voxels(const GridSpec& grid, const std::vector<T>& gpu, const s
     if (gpu[i] != cpu[i] && differ++ == 0) first = i;
   if (differ) {
     const glm::ivec3 c = grid.coord(int64_t(first));
-    UNSCOPED_INFO(differ << " of " << cpu.size() << " voxels differ, the first at (" << c.x << ", " << c.y << ", " << c.z
-                         << "): GPU " << int(gpu[first]) << ", CPU " << int(cpu[first]));
+    UNSCOPED_INFO(differ << " of " << cpu.size() << " voxels differ, the first at (" << c.x << ", " << c.y << ", "
+                         << c.z << "): GPU " << int(gpu[first]) << ", CPU " << int(cpu[first]));
   }
   return differ;
 }
@@ -67,7 +65,8 @@ std::vector<VoxelClass> require_same(VulkanContext& ctx, const GridSpec& grid, c
   REQUIRE(gpu.size() == cpu.size());
   REQUIRE(differing_voxels(grid, gpu, cpu) == 0);  // gpu == cpu, without printing whole grids
   REQUIRE(same_bricks(bricks, voxelize_skin_bricks(grid, mesh)));
-  if (occupancy) REQUIRE(differing_voxels(grid, voxelize_occupancy_gpu(ctx, grid, mesh), voxelize_occupancy(grid, mesh)) == 0);
+  if (occupancy)
+    REQUIRE(differing_voxels(grid, voxelize_occupancy_gpu(ctx, grid, mesh), voxelize_occupancy(grid, mesh)) == 0);
   test::check_validation_clean(ctx);
   return gpu;
 }
@@ -85,9 +84,9 @@ TriMesh random_soup(std::mt19937& rng, int triangles, int64_t lo, int64_t hi, in
     const unsigned base = unsigned(m.positions.size());
     glm::vec3 a = point(), b = point(), c = point();
     switch (rng() % 8) {
-      case 0: b = a; break;                                   // a segment (zero area)
-      case 1: b = a, c = a; break;                            // a point
-      case 2: c = a + (b - a) * 2.0f; break;                  // collinear
+      case 0: b = a; break;                                        // a segment (zero area)
+      case 1: b = a, c = a; break;                                 // a point
+      case 2: c = a + (b - a) * 2.0f; break;                       // collinear
       case 3: a.x = std::round(a.x), b.x = a.x, c.x = a.x; break;  // in a voxel face plane
       default: break;
     }
@@ -273,7 +272,10 @@ TEST_CASE("gpu voxelize: CesiumMan timings at resolution 256 and 384", "[.bench]
       if (run == 3) std::cout << "  " << st.summary() << "\n";
     }
     REQUIRE(differing_voxels(grid, gpu, cpu) == 0);
-    auto median = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
     std::cout << "CesiumMan resolution " << resolution << " (" << grid.dims.x << "x" << grid.dims.y << "x"
               << grid.dims.z << "): CPU " << median(cpu_ms) << " ms, GPU wall " << median(gpu_ms) << " ms, device "
               << median(dev_ms) << " ms\n";
@@ -286,7 +288,7 @@ TEST_CASE("gpu voxelize: occupancies on windows that stick out of, miss or fill 
   if (!ctx) return;
   const GridSpec g = unit_grid({18, 22, 15});
   const TriMesh meshes[] = {
-      box_mesh(glm::dvec3(4, 5, 6), glm::dvec3(7, 8, 9)),         // faces on voxel planes
+      box_mesh(glm::dvec3(4, 5, 6), glm::dvec3(7, 8, 9)),          // faces on voxel planes
       box_mesh(glm::dvec3(-5, 1.2, 1.7), glm::dvec3(25, 3.5, 4)),  // clipped at both ends of x
       box_mesh(glm::dvec3(-3), glm::dvec3(40)),                    // encloses the whole grid
       box_mesh(glm::dvec3(30), glm::dvec3(31)),                    // misses the grid

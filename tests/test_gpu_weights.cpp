@@ -41,7 +41,10 @@ TEST_CASE("gpu weights: equal the CPU weights bit for bit on random distances", 
       for (int b = 0; b < bones; ++b) {
         const uint32_t r = rng() % 10;
         // unreached, ties (equal distances), a source voxel (0), near and far
-        d[v * bones + b] = r == 0 ? kUnreached : r == 1 ? 3 * kDistanceUnits : r == 2 ? 0 : rng() % (200 * kDistanceUnits);
+        d[v * bones + b] = r == 0   ? kUnreached
+                           : r == 1 ? 3 * kDistanceUnits
+                           : r == 2 ? 0
+                                    : rng() % (200 * kDistanceUnits);
       }
       d[v * bones + rng() % bones] = rng() % (50 * kDistanceUnits);  // every vertex reached by someone
     }
@@ -50,7 +53,8 @@ TEST_CASE("gpu weights: equal the CPU weights bit for bit on random distances", 
     o.max_influences = 1 + trial % 8;
     o.prune = std::vector<double>{0.0, 0.05, 0.1, 0.3}[trial % 4];
     INFO("trial " << trial << " bones " << bones << " K " << o.max_influences);
-    require_equal(weights_from_distances_gpu(*ctx, d, offsets, bones, o), weights_from_fixed_point(d, offsets, bones, o));
+    require_equal(weights_from_distances_gpu(*ctx, d, offsets, bones, o),
+                  weights_from_fixed_point(d, offsets, bones, o));
   }
   test::check_validation_clean(*ctx);
 }

@@ -92,16 +92,25 @@ inline std::vector<HumanoidJoint> humanoid_joints(const HumanoidOptions& o) {
       const bool front = jt.name.find("Arm") != std::string::npos || jt.name.find("Hand") != std::string::npos ||
                          jt.name.find("Shoulder") != std::string::npos;
       const double x = jt.p.x;
-      if (jt.name == "Spine") jt.p = {0, 0.95, 0.18};
-      else if (jt.name == "Spine1") jt.p = {0, 0.95, 0.36};
-      else if (jt.name == "Neck") jt.p = {0, 1.0, 0.54};
-      else if (jt.name == "Head") jt.p = {0, 1.05, 0.64};
-      else if (jt.name.find("Shoulder") != std::string::npos) jt.p = {x, 0.95, 0.36};
+      if (jt.name == "Spine")
+        jt.p = {0, 0.95, 0.18};
+      else if (jt.name == "Spine1")
+        jt.p = {0, 0.95, 0.36};
+      else if (jt.name == "Neck")
+        jt.p = {0, 1.0, 0.54};
+      else if (jt.name == "Head")
+        jt.p = {0, 1.05, 0.64};
+      else if (jt.name.find("Shoulder") != std::string::npos)
+        jt.p = {x, 0.95, 0.36};
       else if (front && jt.name.find("Twist") == std::string::npos && jt.name.find("Fore") == std::string::npos &&
-               jt.name.find("Hand") == std::string::npos) jt.p = {x * 0.7, 0.90, 0.36};
-      else if (jt.name.find("ForeArm") != std::string::npos) jt.p = {x * 0.2, 0.50, 0.36};
-      else if (jt.name.find("Hand") != std::string::npos) jt.p = {x * 0.14, 0.10, 0.36};
-      else if (jt.name.find("Twist") != std::string::npos) jt.p = {x * 0.25, 0.70, 0.36};
+               jt.name.find("Hand") == std::string::npos)
+        jt.p = {x * 0.7, 0.90, 0.36};
+      else if (jt.name.find("ForeArm") != std::string::npos)
+        jt.p = {x * 0.2, 0.50, 0.36};
+      else if (jt.name.find("Hand") != std::string::npos)
+        jt.p = {x * 0.14, 0.10, 0.36};
+      else if (jt.name.find("Twist") != std::string::npos)
+        jt.p = {x * 0.25, 0.70, 0.36};
     }
   }
   return j;

@@ -66,8 +66,8 @@ inline TriMesh torus(double R, double r, unsigned nu, unsigned nv) {
   for (unsigned i = 0; i < nu; ++i)
     for (unsigned j = 0; j < nv; ++j) {
       const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
-      m.positions.push_back(glm::vec3((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
-                                      r * std::sin(v)));
+      m.positions.push_back(
+          glm::vec3((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)));
     }
   auto at = [&](unsigned i, unsigned j) { return (i % nu) * nv + j % nv; };
   for (unsigned i = 0; i < nu; ++i)

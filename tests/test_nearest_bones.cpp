@@ -1,8 +1,8 @@
 // Tests of the K nearest bones per voxel (cpu/nearest_bones.hpp): the multi-label Dijkstra against the
 // definition — every bone's whole Dijkstra field, then per voxel the K smallest (distance, bone) pairs —
 // on random grids with random muscles, bones sharing and not sharing a metric, and ties.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <random>
 
 #include "core/error.hpp"

@@ -83,7 +83,8 @@ TEST_CASE("posing: a step channel holds the previous key", "[posing]") {
 TEST_CASE("posing: a pose file rotates named joints and refuses unknown ones", "[posing]") {
   const GltfDocument doc = animated_doc("LINEAR");
   aiw::test::TempDir dir;
-  aiw::test::write_file(dir / "pose.json", R"({"aiw_pose": 1, "rotations": {"spin": {"axis": [0,0,1], "degrees": 30}}})");
+  aiw::test::write_file(dir / "pose.json",
+                        R"({"aiw_pose": 1, "rotations": {"spin": {"axis": [0,0,1], "degrees": 30}}})");
   auto pose = rest_pose(doc);
   apply_pose_file(doc, (dir / "pose.json").string(), pose);
   CHECK(z_angle_degrees(pose[0].rotation) == Approx(30.0).margin(1e-6));
@@ -101,7 +102,8 @@ TEST_CASE("posing: the rest pose's skin matrices reproduce the bind mesh of a fi
   const GltfDocument doc = load_gltf(aiw::test::data_path("rigged/khronos-Fox/Fox.glb").string());
   const auto world = pose_world_matrices(doc, rest_pose(doc));
   const auto& p = doc.primitives[0];
-  const auto posed = skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, world));
+  const auto posed =
+      skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, world));
   double worst = 0;
   for (size_t v = 0; v < posed.size(); ++v) worst = std::max(worst, double(glm::length(posed[v] - p.positions[v])));
   CHECK(worst < 1e-3);  // Fox is about 130 units tall

@@ -87,8 +87,9 @@ TEST_CASE("render: the silhouette of a unit quad covers the pixels its corners p
   test::check_validation_clean(*ctx);
 }
 
-TEST_CASE("render: the view convention puts +X right and +Y up in front and mirrors X in back and shows -Z right in side",
-          "[gpu][render]") {
+TEST_CASE(
+    "render: the view convention puts +X right and +Y up in front and mirrors X in back and shows -Z right in side",
+    "[gpu][render]") {
   VulkanContext* ctx = test::gpu_test_context();
   if (!ctx) return;
   OffscreenRenderer r(*ctx, 64, 64);
@@ -161,9 +162,9 @@ TEST_CASE("render: a bone's heat map is hottest where its weight is 1", "[gpu][r
     }
   }
   const auto normals = vertex_normals(rest, tris);
-  const std::vector<glm::dmat4> skin = {glm::dmat4(1.0),
-                                        glm::dmat4(glm::dvec4(1, 0.05, 0, 0), glm::dvec4(-0.05, 1, 0, 0),
-                                                   glm::dvec4(0, 0, 1, 0), glm::dvec4(0, 0, 0, 1))};
+  const std::vector<glm::dmat4> skin = {
+      glm::dmat4(1.0), glm::dmat4(glm::dvec4(1, 0.05, 0, 0), glm::dvec4(-0.05, 1, 0, 0), glm::dvec4(0, 0, 1, 0),
+                                  glm::dvec4(0, 0, 0, 1))};
   const LbsGpuBuffers skinned = skin_positions_normals_gpu_buffers(*ctx, rest, normals, joints, weights, skin);
   std::vector<glm::vec3> colors;
   for (const auto& w : weights) colors.push_back(heat_color(w[0]));
@@ -171,7 +172,8 @@ TEST_CASE("render: a bone's heat map is hottest where its weight is 1", "[gpu][r
   const Buffer index_buf = upload_indices(*ctx, tris);
   OffscreenRenderer r(*ctx, 128, 64);
   const Camera cam = frame_camera(View::Front, {-1.1f, -0.4f, -0.2f}, {1.1f, 0.4f, 0.2f}, 128, 64);
-  const Image img = r.render({{&skinned.posed, &skinned.posed_normals, &color_buf, &index_buf, uint32_t(tris.size())}}, cam);
+  const Image img =
+      r.render({{&skinned.posed, &skinned.posed_normals, &color_buf, &index_buf, uint32_t(tris.size())}}, cam);
   // Redness R / (R + G + B) of the bar's pixels, in 8 bands of columns from x = -1 to x = 1.
   const float x_left = project_to_pixel(cam, {-1, 0, 0}).x, x_right = project_to_pixel(cam, {1, 0, 0}).x;
   std::vector<double> red(8, 0), count(8, 0);

@@ -93,7 +93,8 @@ TEST_CASE("report: the Vulkan and verifying paths document their fields too and 
 
 TEST_CASE("backend: the options choose the path, once", "[report]") {
   CHECK_FALSE(make_backend(nullptr, false, 1)->on_device());
-  CHECK_FALSE(make_backend(nullptr, true, 1)->on_device());  // --verify without a device: the CPU (the command refuses it)
+  CHECK_FALSE(
+      make_backend(nullptr, true, 1)->on_device());  // --verify without a device: the CPU (the command refuses it)
   const auto cpu = make_cpu_backend(2);
   TriMesh tri;
   tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}};

@@ -13,14 +13,14 @@
 #include "test_util.hpp"
 
 using namespace aiw;
-using aiw::test::Character;
 using aiw::test::box_part;
+using aiw::test::Character;
 
 namespace {
 
 // Binds `c` with the defaults at a test resolution (plus `args`) and loads the result; the output must exist.
 GltfDocument bind_character(const Character& c, const test::TempDir& dir, const std::string& args = "",
-                  std::string* output = nullptr) {
+                            std::string* output = nullptr) {
   const auto in = dir / "in.gltf", out = dir / "out.glb";
   c.write(in);
   const test::CommandResult r =
@@ -90,7 +90,8 @@ TEST_CASE("rigs: stored NaN weights do not stop a bind, and compare skips them i
                                               test::shell_quote((dir / "out.glb").string()));
   INFO(r.output);
   CHECK(r.exit_code == 0);
-  CHECK(r.output.find("skipped             " + std::to_string(doc.primitives[0].positions.size())) != std::string::npos);
+  CHECK(r.output.find("skipped             " + std::to_string(doc.primitives[0].positions.size())) !=
+        std::string::npos);
 }
 
 TEST_CASE("rigs: feet hanging under IK controllers parented to the root: the lower leg keeps the shin", "[rigs]") {
@@ -137,7 +138,8 @@ TEST_CASE("rigs: a thin tail whose joints lie outside its mesh is weighted to it
   CHECK(mid == std::map<std::string, int>{{"Tail2", mid.empty() ? -1 : mid.begin()->second}});
 }
 
-TEST_CASE("rigs: skins over one skeleton form one group, and a skin whose bind frames differ stays on its own", "[rigs]") {
+TEST_CASE("rigs: skins over one skeleton form one group, and a skin whose bind frames differ stays on its own",
+          "[rigs]") {
   GltfDocument farmer = load_gltf(test::data_path("rigged/quaternius-MenFarmer/Farmer.glb").string());
   std::vector<SkinGroup> groups = group_skins(farmer, 1.0);
   REQUIRE(groups.size() == 1);
@@ -166,7 +168,8 @@ TEST_CASE("rigs: skins over one skeleton form one group, and a skin whose bind f
 TEST_CASE("rigs: between bones far apart in the skeleton the stronger side takes more (chain-boundaries)", "[rigs]") {
   // root -> leg -> shin, root -> foot (a foot hanging under the root, beside the leg's chain)
   Skin s;
-  for (const auto& [name, parent] : std::vector<std::pair<std::string, int>>{{"root", -1}, {"leg", 0}, {"shin", 1}, {"foot", 0}}) {
+  for (const auto& [name, parent] :
+       std::vector<std::pair<std::string, int>>{{"root", -1}, {"leg", 0}, {"shin", 1}, {"foot", 0}}) {
     SkinJoint j;
     j.name = name;
     j.parent = parent;

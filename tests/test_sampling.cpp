@@ -91,8 +91,8 @@ TEST_CASE("sampling: diagonal contact joins components under 26 neighbours only"
 TEST_CASE("sampling: a vertex on an unreached island reads the nearest reached voxel", "[sampling]") {
   const GridSpec g = unit_grid({12, 5, 5});
   std::vector<VoxelClass> cls(size_t(g.count()), VoxelClass::Exterior);
-  for (int x = 1; x <= 4; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior;  // reached bar
-  for (int x = 8; x <= 10; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior; // island
+  for (int x = 1; x <= 4; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior;   // reached bar
+  for (int x = 8; x <= 10; ++x) cls[size_t(g.index(x, 2, 2))] = VoxelClass::Interior;  // island
   const TraversalGraph graph = graph_of(g, cls);
   uint32_t count = 0;
   const auto comp = connected_components(graph, 26, count);

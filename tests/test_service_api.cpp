@@ -1,8 +1,8 @@
 // The embedded service end to end: a real `aiw serve` on an ephemeral loopback port, driven over HTTP
 // (and by `aiw submit`): results byte-identical to `aiw bind`, bad uploads each with their status while
 // the server keeps serving, cancel, restart recovery, tokens, idempotency, the web root.
-#include <catch2/catch.hpp>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <thread>
 
@@ -12,7 +12,6 @@ using namespace aiw::test;
 using nlohmann::json;
 
 namespace {
-
 
 std::string error_code(const httplib::Result& r) {
   REQUIRE(r);
@@ -29,11 +28,12 @@ TEST_CASE("service: 30 jobs from 10 concurrent clients over 3 workers, each byte
           "[service][slow]") {
   TempDir dir("aiw-svc-load");
   Server server(dir.path(), {"--jobs", "3", "--device", "cpu", "-q"});
-  const std::vector<LoadCase> cases = {{kSimple, "resolution=32", "--resolution 32"},
-                                       {kFigure, "resolution=40", "--resolution 40"},
-                                       {kCesium, "resolution=32&max-influences=8", "--resolution 32 --max-influences 8"},
-                                       {kFox, "resolution=32&neighbors=6", "--resolution 32 --neighbors 6"},
-                                       {kSimple, "resolution=48&alpha=0.5", "--resolution 48 --alpha 0.5"}};
+  const std::vector<LoadCase> cases = {
+      {kSimple, "resolution=32", "--resolution 32"},
+      {kFigure, "resolution=40", "--resolution 40"},
+      {kCesium, "resolution=32&max-influences=8", "--resolution 32 --max-influences 8"},
+      {kFox, "resolution=32&neighbors=6", "--resolution 32 --neighbors 6"},
+      {kSimple, "resolution=48&alpha=0.5", "--resolution 48 --alpha 0.5"}};
   std::vector<std::string> expected;
   for (const auto& c : cases) expected.push_back(cli_result(c.model, "--device cpu " + c.cli));
   const auto port = [&](int) { return server.port(); };
@@ -52,7 +52,8 @@ TEST_CASE("service: 30 jobs from 10 concurrent clients over 3 workers, each byte
 
 TEST_CASE("service: bad uploads, options and ids each get their status, and the server keeps serving", "[service]") {
   TempDir dir("aiw-svc-bad");
-  Server server(dir.path(), {"--jobs", "1", "--device", "cpu", "--max-upload-mib", "1", "--max-resolution", "128", "-q"});
+  Server server(dir.path(),
+                {"--jobs", "1", "--device", "cpu", "--max-upload-mib", "1", "--max-resolution", "128", "-q"});
   httplib::Client http = server.client();
   const std::string cesium = read_file(bundled(kCesium));  // ~480 KB
 
@@ -82,14 +83,16 @@ TEST_CASE("service: bad uploads, options and ids each get their status, and the 
   }
   SECTION("oversized, declared far past the cap: refused before a byte of the body is read") {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string answer = raw_http(server.port(), "POST /v1/binds HTTP/1.1\r\nHost: x\r\nContent-Type: "
-                                                       "model/gltf-binary\r\nContent-Length: 10000000000\r\n\r\nglTF");
+    const std::string answer = raw_http(server.port(),
+                                        "POST /v1/binds HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                                        "model/gltf-binary\r\nContent-Length: 10000000000\r\n\r\nglTF");
     CHECK(answer.rfind("HTTP/1.1 413", 0) == 0);
     CHECK(answer.find("too_large") != std::string::npos);
     CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
-    const std::string asked = raw_http(server.port(), "POST /v1/binds HTTP/1.1\r\nHost: x\r\nContent-Type: "
-                                                      "model/gltf-binary\r\nContent-Length: 2000000\r\n"
-                                                      "Expect: 100-continue\r\n\r\n");
+    const std::string asked = raw_http(server.port(),
+                                       "POST /v1/binds HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                                       "model/gltf-binary\r\nContent-Length: 2000000\r\n"
+                                       "Expect: 100-continue\r\n\r\n");
     CHECK(asked.rfind("HTTP/1.1 413", 0) == 0);  // instead of 100 Continue
   }
   SECTION("oversized, chunked (no length: refused while reading)") {
@@ -124,9 +127,10 @@ TEST_CASE("service: bad uploads, options and ids each get their status, and the 
     CHECK(post_model(http, kSimple, "threads=64")->status == 400);
   }
   SECTION("unknown and path-like ids") {
-    for (const char* path : {"/v1/binds/0123456789abcdef0123456789abcdef", "/v1/binds/nope",
-                             "/v1/binds/..%2F..%2F..%2Fetc%2Fpasswd", "/v1/binds/0123456789abcdef0123456789abcdef/result",
-                             "/v1/binds/%2e%2e/result", "/v1/binds/../../status.json", "/v1/nothing"}) {
+    for (const char* path :
+         {"/v1/binds/0123456789abcdef0123456789abcdef", "/v1/binds/nope", "/v1/binds/..%2F..%2F..%2Fetc%2Fpasswd",
+          "/v1/binds/0123456789abcdef0123456789abcdef/result", "/v1/binds/%2e%2e/result", "/v1/binds/../../status.json",
+          "/v1/nothing"}) {
       const auto r = http.Get(path);
       INFO(path);
       REQUIRE(r);
@@ -234,7 +238,8 @@ TEST_CASE("service: a restarted server finishes the jobs it had queued and re-ru
     Server server(dir.path(), {"--jobs", "1", "--device", "cpu", "-q"});
     httplib::Client http = server.client();
     ids.push_back(id_of(post_model(http, kCesium, kSlowQuery)));
-    for (int i = 0; i < 3; ++i) ids.push_back(id_of(post_model(http, kSimple, "resolution=" + std::to_string(32 + 8 * i))));
+    for (int i = 0; i < 3; ++i)
+      ids.push_back(id_of(post_model(http, kSimple, "resolution=" + std::to_string(32 + 8 * i))));
     for (;;) {  // the slow one is running
       if (json_of(http.Get(("/v1/binds/" + ids[0]).c_str()))["status"] == "running") break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -315,8 +320,9 @@ TEST_CASE("service: the web page is served from --web-root, a JSON pointer witho
   CHECK(a.Get("/../secret")->status == 404);
   CHECK(a.Get("/%2e%2e/secret")->status == 404);
   CHECK(a.Get("/missing.js")->status == 404);
-  Server without(dir.path(), {"--jobs", "1", "--device", "cpu", "-q", "--web-root", (dir / "none").string(), "--store",
-                              (dir / "store2").string()},
+  Server without(dir.path(),
+                 {"--jobs", "1", "--device", "cpu", "-q", "--web-root", (dir / "none").string(), "--store",
+                  (dir / "store2").string()},
                  "noweb");
   httplib::Client b = without.client();
   const json pointer = json_of(b.Get("/"));
@@ -340,12 +346,14 @@ TEST_CASE("service: aiw submit uploads, follows and downloads, with aiw bind's b
   CHECK(fails.output.find("no joint can carry weight") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "x.glb"));
   write_file(dir / "junk.glb", "junk");
-  CHECK(run_aiw("submit " + (dir / "junk.glb").string() + " -o " + (dir / "y.glb").string() + " --server " + server.url() +
-                " -q").exit_code == 3);
+  CHECK(run_aiw("submit " + (dir / "junk.glb").string() + " -o " + (dir / "y.glb").string() + " --server " +
+                server.url() + " -q")
+            .exit_code == 3);
   CHECK(run_aiw("submit " + bundled(kSimple) + " -o " + (dir / "y.glb").string() + " --server " + server.url() +
-                " --resolution 4096 -q").exit_code == 2);
-  CHECK(run_aiw("submit " + bundled(kSimple) + " -o " + (dir / "y.glb").string() +
-                " --server http://127.0.0.1:1 -q").exit_code == 6);
+                " --resolution 4096 -q")
+            .exit_code == 2);
+  CHECK(run_aiw("submit " + bundled(kSimple) + " -o " + (dir / "y.glb").string() + " --server http://127.0.0.1:1 -q")
+            .exit_code == 6);
 }
 
 TEST_CASE("service: an AIW upload (manifest and meshes as parts) binds like aiw bind --anatomy", "[service]") {
@@ -378,9 +386,10 @@ TEST_CASE("service: an AIW upload (manifest and meshes as parts) binds like aiw 
 
   // a manifest naming a mesh that was not uploaded is refused with the manifest's message
   httplib::Client http = server.client();
-  httplib::MultipartFormDataItems items = {{"model", read_file(bundled(kSimple)), "RiggedSimple.glb", "model/gltf-binary"},
-                                           {"anatomy", manifest.dump(), "anatomy.json", "application/json"},
-                                           {"mesh", read_file(dir / "anatomy/bones/lower.obj"), "bones/lower.obj", ""}};
+  httplib::MultipartFormDataItems items = {
+      {"model", read_file(bundled(kSimple)), "RiggedSimple.glb", "model/gltf-binary"},
+      {"anatomy", manifest.dump(), "anatomy.json", "application/json"},
+      {"mesh", read_file(dir / "anatomy/bones/lower.obj"), "bones/lower.obj", ""}};
   const auto r = http.Post("/v1/binds?resolution=40", items);
   CHECK(r->status == 422);
   CHECK(r->body.find("bones/upper.obj") != std::string::npos);

@@ -2,8 +2,8 @@
 // (GET .../input), `aiw compare`'s figures of the upload's weights against the result's (GET
 // .../compare, the same numbers as the CLI's `aiw compare --json`), and the limits (GET /v1/limits);
 // on the embedded server and in the Redis mode.
-#include <catch2/catch.hpp>
 #include <tiny_gltf.h>
+#include <catch2/catch.hpp>
 
 #include "service_fixture.hpp"
 

@@ -14,7 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-
 std::string hget(const RedisServer& redis, const std::string& id, const std::string& field) {
   aiw::RedisConnection c(redis.address());
   return c.command({"HGET", aiw::redis_keys::job(id), field}).str;
@@ -41,7 +40,8 @@ TEST_CASE("service (redis): 30 jobs from 10 clients over 2 API nodes and 3 worke
   Server api1(dir.path(), {"--redis", redis.url(), "-q"}, "api1");
   Server api2(dir.path(), {"--redis", redis.url(), "-q"}, "api2");
   std::vector<std::unique_ptr<Child>> workers;
-  for (int w = 0; w < 3; ++w) workers.push_back(start_worker(redis, dir.path(), "w" + std::to_string(w), {"--device", "cpu", "-q"}));
+  for (int w = 0; w < 3; ++w)
+    workers.push_back(start_worker(redis, dir.path(), "w" + std::to_string(w), {"--device", "cpu", "-q"}));
   const std::vector<LoadCase> cases = {{kSimple, "resolution=32", "--resolution 32"},
                                        {kFigure, "resolution=40", "--resolution 40"},
                                        {kCesium, "resolution=32", "--resolution 32"},
@@ -50,7 +50,8 @@ TEST_CASE("service (redis): 30 jobs from 10 clients over 2 API nodes and 3 worke
   for (const auto& c : cases) expected.push_back(cli_result(c.model, "--device cpu " + c.cli));
   // uploads go to one API node, polls and downloads to the other
   const LoadOutcome out = run_clients(
-      10, 3, cases, [&](int c) { return (c % 2 ? api1 : api2).port(); }, [&](int c) { return (c % 2 ? api2 : api1).port(); });
+      10, 3, cases, [&](int c) { return (c % 2 ? api1 : api2).port(); },
+      [&](int c) { return (c % 2 ? api2 : api1).port(); });
   std::set<std::string> used_workers;
   for (size_t job = 0; job < 30; ++job) {
     INFO("job " << job << ": " << out.problems[job]);
@@ -78,7 +79,8 @@ TEST_CASE("service (redis): SIGKILL a worker mid-bind, and every job still finis
   auto b = start_worker(redis, dir.path(), "wb", common);
   const std::string slow = id_of(post_model(http, kCesium, "resolution=320"));
   std::vector<std::string> small;
-  for (int i = 0; i < 4; ++i) small.push_back(id_of(post_model(http, kSimple, "resolution=" + std::to_string(32 + 4 * i))));
+  for (int i = 0; i < 4; ++i)
+    small.push_back(id_of(post_model(http, kSimple, "resolution=" + std::to_string(32 + 4 * i))));
   const json running = wait_running(http, slow, "anatomic distance");
   const std::string victim = running["worker"];
   INFO("killing " << victim);
@@ -87,7 +89,8 @@ TEST_CASE("service (redis): SIGKILL a worker mid-bind, and every job still finis
   CHECK(done["status"] == "done");
   CHECK(done["attempts"] == 2);
   CHECK(done["worker"] != victim);
-  CHECK(http.Get(("/v1/binds/" + slow + "/result").c_str())->body == cli_result(kCesium, "--device cpu --resolution 320"));
+  CHECK(http.Get(("/v1/binds/" + slow + "/result").c_str())->body ==
+        cli_result(kCesium, "--device cpu --resolution 320"));
   CHECK(hget(redis, slow, "completions") == "1");
   for (size_t i = 0; i < small.size(); ++i) {
     CHECK(wait_final(http, small[i])["status"] == "done");
@@ -97,7 +100,8 @@ TEST_CASE("service (redis): SIGKILL a worker mid-bind, and every job still finis
   }
 }
 
-TEST_CASE("service (redis): a job delivered to three workers that all died is failed with the reason", "[service][redis]") {
+TEST_CASE("service (redis): a job delivered to three workers that all died is failed with the reason",
+          "[service][redis]") {
   TempDir dir("aiw-redis-poison");
   RedisServer redis(dir.path());
   Server api(dir.path(), {"--redis", redis.url(), "-q"}, "api");

@@ -1,7 +1,7 @@
 // The service's parts on their own: job ids, option parsing, tokens, static file paths, loading from
 // bytes, the bind job (the same bytes as `aiw bind`), progress sinks and cancellation (CPU and GPU).
-#include <catch2/catch.hpp>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <set>
 #include <thread>
 
@@ -49,8 +49,9 @@ TEST_CASE("service: job ids are random 128-bit hex and checked strictly", "[serv
     ids.insert(id);
   }
   CHECK(ids.size() == 1000);
-  for (const char* bad : {"", "../../etc/passwd", "0123456789abcdef0123456789abcde", "0123456789abcdef0123456789abcdef0",
-                          "0123456789ABCDEF0123456789abcdef", "0123456789abcdef0123456789abcde/", "..%2f..%2fstatus.json"})
+  for (const char* bad :
+       {"", "../../etc/passwd", "0123456789abcdef0123456789abcde", "0123456789abcdef0123456789abcdef0",
+        "0123456789ABCDEF0123456789abcdef", "0123456789abcdef0123456789abcde/", "..%2f..%2fstatus.json"})
     CHECK_FALSE(is_job_id(bad));
 }
 
@@ -64,8 +65,12 @@ TEST_CASE("service: job options take aiw bind's names, defaults and limits, and 
   CHECK(d.bind.neighbors == 26);
   CHECK(d.preview == "auto");
 
-  const JobOptions o = parse({{"resolution", "64"}, {"alpha", "0.5"}, {"max-influences", "8"}, {"neighbors", "6"},
-                              {"include-joints", "a*,b?"}, {"verify", "true"}});
+  const JobOptions o = parse({{"resolution", "64"},
+                              {"alpha", "0.5"},
+                              {"max-influences", "8"},
+                              {"neighbors", "6"},
+                              {"include-joints", "a*,b?"},
+                              {"verify", "true"}});
   CHECK(o.bind.resolution == 64);
   CHECK(o.bind.weights.alpha == 0.5);
   CHECK(o.bind.weights.max_influences == 8);
@@ -198,7 +203,8 @@ TEST_CASE("service: a progress sink sees every stage, and a cancel flag stops at
   }
 }
 
-TEST_CASE("service: the bind job gives aiw bind's bytes, and a cancelled one stops in its distance stage", "[service]") {
+TEST_CASE("service: the bind job gives aiw bind's bytes, and a cancelled one stops in its distance stage",
+          "[service]") {
   BindJobInput in;
   in.label = "CesiumMan.glb";
   in.bytes = aiw::test::read_file(model_path("khronos-CesiumMan/CesiumMan.glb"));

@@ -90,8 +90,8 @@ TEST_CASE("aiw wrap makes a closed offset surface around a cube", "[shoulder]") 
   CHECK(skin.triangles.size() <= 3000);
   // Minkowski sum of the cube and a 4 mm ball: a^3 + 6 a^2 r + 3 pi a r^2 + 4/3 pi r^3.
   const double a = 20, rr = 4;
-  CHECK(signed_volume(skin) == Approx(a * a * a + 6 * a * a * rr + 3 * kPi * a * rr * rr + 4.0 / 3.0 * kPi * rr * rr * rr)
-                                   .epsilon(0.06));
+  CHECK(signed_volume(skin) ==
+        Approx(a * a * a + 6 * a * a * rr + 3 * kPi * a * rr * rr + 4.0 / 3.0 * kPi * rr * rr * rr).epsilon(0.06));
   // A bad output name is a usage error.
   CHECK(test::run_aiw("wrap " + (dir / "cube.obj").string() + " -o " + (dir / "skin.glb").string()).exit_code == 2);
 }
@@ -140,10 +140,10 @@ TEST_CASE("the joint rules put GH in the humeral head, the elbow and wrist below
   const shoulder::Joints j = shoulder::place_joints(kExample.string());
   CHECK(j.humeral_head_radius > 18);
   CHECK(j.humeral_head_radius < 30);
-  CHECK(j.sc.x > j.ac.x + 100);          // the clavicle runs ~13 cm from medial (+X) to lateral (-X)
-  CHECK(j.gh.z < j.ac.z);                // the humeral head hangs below the acromion
-  CHECK(j.gh.z - j.elbow.z > 250);       // humerus ~28 cm
-  CHECK(j.elbow.z - j.wrist.z > 200);    // forearm ~23 cm
+  CHECK(j.sc.x > j.ac.x + 100);        // the clavicle runs ~13 cm from medial (+X) to lateral (-X)
+  CHECK(j.gh.z < j.ac.z);              // the humeral head hangs below the acromion
+  CHECK(j.gh.z - j.elbow.z > 250);     // humerus ~28 cm
+  CHECK(j.elbow.z - j.wrist.z > 200);  // forearm ~23 cm
   CHECK(j.thorax.x == 0);
   CHECK(j.thorax_end.z - j.thorax.z > 250);  // T12 to T1
 }

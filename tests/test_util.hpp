@@ -3,6 +3,7 @@
 #pragma once
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -11,7 +12,6 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace aiw::test {
@@ -49,8 +49,7 @@ class TempDir {
  public:
   explicit TempDir(const std::string& tag = "aiw-test") {
     static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            (tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    path_ = fs::temp_directory_path() / (tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }

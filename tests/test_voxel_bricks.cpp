@@ -80,7 +80,8 @@ TEST_CASE("voxel bricks: dense classes survive the round trip and every voxel re
   }
 }
 
-TEST_CASE("traversal graph: compact lookups, neighbours and muscle classes follow the dense grid", "[distance][bricks]") {
+TEST_CASE("traversal graph: compact lookups, neighbours and muscle classes follow the dense grid",
+          "[distance][bricks]") {
   std::mt19937 rng(43);
   for (int trial = 0; trial < 12; ++trial) {
     const GridSpec g = unit_grid(glm::ivec3(3 + int(rng() % 15), 3 + int(rng() % 15), 3 + int(rng() % 15)));
@@ -113,7 +114,8 @@ TEST_CASE("traversal graph: compact lookups, neighbours and muscle classes follo
         const auto& offs = neighbor_offsets(count);
         for (size_t k = 0; k < offs.size(); ++k) {
           const glm::ivec3 n = c + offs[k].offset;
-          const int32_t expected = cls[size_t(g.index(n.x, n.y, n.z))] == VoxelClass::Exterior ? -1 : graph.compact_at(n);
+          const int32_t expected =
+              cls[size_t(g.index(n.x, n.y, n.z))] == VoxelClass::Exterior ? -1 : graph.compact_at(n);
           REQUIRE(graph.neighbor(uint32_t(v), offs[k].offset) == expected);
           REQUIRE(all[k] == expected);
         }
@@ -133,7 +135,6 @@ TEST_CASE("traversal graph: a traversable voxel on the grid border is refused", 
   MuscleClasses classes;
   CHECK_THROWS_AS(build_traversal_graph(g, cls, {}, classes), Error);
 }
-
 
 TEST_CASE("snap: long triangles are split into short ones without opening a closed mesh", "[voxelize]") {
   // A closed tetrahedron 6000 voxels across, far beyond kMaxTriangleExtent (64 voxels).
@@ -192,7 +193,8 @@ TEST_CASE("voxelize: bricks built slab by slab equal the whole-grid classes", "[
     }
   }
   SECTION("closed solids") {
-    for (const TriMesh& m : {uv_sphere(1.0, 40, 20), torus(1.0, 0.35, 48, 24), box_mesh(glm::dvec3(-1), glm::dvec3(1))}) {
+    for (const TriMesh& m :
+         {uv_sphere(1.0, 40, 20), torus(1.0, 0.35, 48, 24), box_mesh(glm::dvec3(-1), glm::dvec3(1))}) {
       const GridSpec g = grid_for(m, 45);
       const std::vector<VoxelClass> whole = voxelize_skin(g, m);
       const VoxelBricks b = voxelize_skin_bricks(g, m, {}, uint64_t(g.dims.x) * g.dims.y * 4);

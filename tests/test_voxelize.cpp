@@ -19,8 +19,8 @@ namespace {
 using aiw::test::box_mesh;
 using aiw::test::grid_for;
 using aiw::test::kPi;
-using aiw::test::unit_grid;
 using aiw::test::torus;
+using aiw::test::unit_grid;
 using aiw::test::uv_sphere;
 
 TriMesh flipped(TriMesh m) {
@@ -37,7 +37,6 @@ TriMesh shuffled(TriMesh m, unsigned seed) {
   return m;
 }
 
-
 // ---- measures of the snapped mesh, in voxel units ----
 
 glm::dvec3 in_voxels(const glm::i64vec3& p) { return glm::dvec3(p) / double(kLatticeUnits); }
@@ -50,8 +49,7 @@ double volume_in_voxels(const std::vector<LatticeTriangle>& tris) {
 
 double area_in_voxels(const std::vector<LatticeTriangle>& tris) {
   double a = 0;
-  for (const auto& t : tris)
-    a += glm::length(glm::cross(in_voxels(t.v[1] - t.v[0]), in_voxels(t.v[2] - t.v[0]))) / 2.0;
+  for (const auto& t : tris) a += glm::length(glm::cross(in_voxels(t.v[1] - t.v[0]), in_voxels(t.v[2] - t.v[0]))) / 2.0;
   return a;
 }
 
@@ -89,7 +87,6 @@ VoxelClass class_at(const GridSpec& g, const std::vector<VoxelClass>& classes, c
   REQUIRE(g.contains(c));
   return classes[size_t(g.index(c.x, c.y, c.z))];
 }
-
 
 // ---- brute force for mark_boundary ----
 
@@ -306,7 +303,8 @@ TEST_CASE("voxelize: two overlapping closed cubes give a solid union", "[voxeliz
     const glm::dvec3 e = b - a;
     return 2 * (e.x * e.y + e.y * e.z + e.z * e.x);
   };
-  const double union_volume = vol(lo[0], hi[0]) + vol(lo[1], hi[1]) - vol(glm::max(lo[0], lo[1]), glm::min(hi[0], hi[1]));
+  const double union_volume =
+      vol(lo[0], hi[0]) + vol(lo[1], hi[1]) - vol(glm::max(lo[0], lo[1]), glm::min(hi[0], hi[1]));
   const auto classes = voxelize_skin(g, two);
   check_volume_bounds(count(classes), union_volume, area(lo[0], hi[0]) + area(lo[1], hi[1]));
   for (int64_t i = 0; i < g.count(); ++i) {
@@ -357,7 +355,8 @@ TEST_CASE("voxelize: a single triangle marks its vertices' voxels and stays near
       const glm::i64vec3 c = v / kLatticeUnits;
       CHECK(flags[size_t(g.index(int(c.x), int(c.y), int(c.z)))] == 1);
     }
-    const glm::dvec3 a = in_voxels(t.v[0]), n = glm::normalize(glm::cross(in_voxels(t.v[1]) - a, in_voxels(t.v[2]) - a));
+    const glm::dvec3 a = in_voxels(t.v[0]),
+                     n = glm::normalize(glm::cross(in_voxels(t.v[1]) - a, in_voxels(t.v[2]) - a));
     int64_t marked = 0;
     for (int64_t i = 0; i < g.count(); ++i) {
       if (!flags[size_t(i)]) continue;
@@ -388,7 +387,8 @@ TEST_CASE("voxelize: touching a voxel counts as overlap, a lattice unit away doe
         std::set<int>{2});
   // a triangle whose only contact is one vertex on a voxel corner marks all 8 voxels of that corner
   {
-    const LatticeTriangle t{{{3 * W, 3 * W, 3 * W}, {3 * W + 40, 3 * W + 20, 3 * W + 30}, {3 * W + 10, 3 * W + 50, 3 * W + 20}}};
+    const LatticeTriangle t{
+        {{3 * W, 3 * W, 3 * W}, {3 * W + 40, 3 * W + 20, 3 * W + 30}, {3 * W + 10, 3 * W + 50, 3 * W + 20}}};
     std::vector<uint8_t> flags;
     mark_boundary(g, {t}, flags);
     for (int z = 2; z <= 3; ++z)
@@ -434,10 +434,10 @@ TEST_CASE("voxelize: mark_boundary agrees with a brute-force sampler on random t
   for (int trial = 0; trial < 40; ++trial) {
     LatticeTriangle t{{random_lattice_point(rng, -40, top + 40), random_lattice_point(rng, -40, top + 40),
                        random_lattice_point(rng, -40, top + 40)}};
-    if (trial % 8 == 1) t.v[2] = t.v[0];  // a segment
-    if (trial % 8 == 5) t.v[1] = t.v[2] = t.v[0];  // a point
+    if (trial % 8 == 1) t.v[2] = t.v[0];                          // a segment
+    if (trial % 8 == 5) t.v[1] = t.v[2] = t.v[0];                 // a point
     if (trial % 8 == 2) t.v[2] = (t.v[0] + t.v[1]) / int64_t(2);  // nearly/exactly collinear
-    if (trial % 8 == 3) {  // small, near lattice faces
+    if (trial % 8 == 3) {                                         // small, near lattice faces
       t.v[0] = random_lattice_point(rng, 2, 8) * kLatticeUnits;
       t.v[1] = t.v[0] + random_lattice_point(rng, -70, 70);
       t.v[2] = t.v[0] + random_lattice_point(rng, -70, 70);
@@ -474,7 +474,7 @@ TEST_CASE("voxelize: columns through shared edges and vertices are counted once"
         octa.triangles.push_back(t);
       }
   TriMesh cube = box_mesh(glm::dvec3(3.5), glm::dvec3(11.5));  // corners on voxel centres
-  cube.triangles.push_back({0, 7, 7});  // a repeated index: dropped by snap_triangles
+  cube.triangles.push_back({0, 7, 7});                         // a repeated index: dropped by snap_triangles
   REQUIRE(snap_triangles(g, cube).size() == 12);
   struct Case {
     const TriMesh* mesh;
@@ -482,7 +482,10 @@ TEST_CASE("voxelize: columns through shared edges and vertices are counted once"
   };
   const Case cases[] = {
       {&octa, [&](glm::dvec3 p) { return std::abs(p.x - c) + std::abs(p.y - c) + std::abs(p.z - c) - r; }},
-      {&cube, [&](glm::dvec3 p) { return std::max({std::abs(p.x - 7), std::abs(p.y - 7), std::abs(p.z - 7)}) - 4; }},
+      {&cube,
+       [&](glm::dvec3 p) {
+         return std::max({std::abs(p.x - 7), std::abs(p.y - 7), std::abs(p.z - 7)}) - 4;
+       }},
   };
   for (const Case& k : cases) {
     const auto tris = snap_triangles(g, *k.mesh);
@@ -589,12 +592,13 @@ TEST_CASE("voxelize: occupancy on the mesh's window equals the whole grid's, bit
     const glm::dvec3 scale(0.5 + 3 * u(rng), 0.5 + 3 * u(rng), 0.5 + 3 * u(rng));
     // centres from a bit outside the grid to a bit past it, so meshes stick out or miss it
     glm::dvec3 centre = g.origin + glm::dvec3(u(rng) * 1.4 - 0.2, u(rng) * 1.4 - 0.2, u(rng) * 1.4 - 0.2) * size;
-    if (trial % 5 == 0) centre = g.origin + glm::round((centre - g.origin) / g.width) * g.width;  // faces on voxel planes
+    if (trial % 5 == 0)
+      centre = g.origin + glm::round((centre - g.origin) / g.width) * g.width;  // faces on voxel planes
     const TriMesh m = moved(shape, trial % 5 == 0 ? glm::dvec3(2 * g.width) : scale, centre);
     const GridWindow w = mesh_window(g, snap_triangles(g, m));
     windowed += !w.empty() && w.grid.count() < g.count();
-    clipped += !w.empty() && (glm::any(glm::equal(w.first, glm::ivec3(0))) ||
-                              glm::any(glm::equal(w.first + w.grid.dims, g.dims)));
+    clipped += !w.empty() &&
+               (glm::any(glm::equal(w.first, glm::ivec3(0))) || glm::any(glm::equal(w.first + w.grid.dims, g.dims)));
     missed += w.empty();
     INFO("trial " << trial);
     REQUIRE(voxelize_occupancy(g, m) == whole_grid_occupancy(g, m));

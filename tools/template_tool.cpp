@@ -100,7 +100,8 @@ TriMesh simplify(const TriMesh& input, double error_mm, double* achieved_mm) {
 #else
   (void)error_mm;
   (void)achieved_mm;
-  fail(ErrorKind::Usage, "aiw_template prepare needs meshoptimizer (apt-get install libmeshoptimizer-dev, then re-run cmake)");
+  fail(ErrorKind::Usage,
+       "aiw_template prepare needs meshoptimizer (apt-get install libmeshoptimizer-dev, then re-run cmake)");
 #endif
 }
 
@@ -121,12 +122,13 @@ int run_prepare(const std::string& from, const std::string& out_dir, double erro
     in_total += merged.triangles.size();
     out_total += d.triangles.size();
     char stats[160];
-    std::snprintf(stats, sizeof stats, "Merged, welded and simplified with meshoptimizer: %zu -> %zu triangles (error %.2f mm).",
+    std::snprintf(stats, sizeof stats,
+                  "Merged, welded and simplified with meshoptimizer: %zu -> %zu triangles (error %.2f mm).",
                   merged.triangles.size(), d.triangles.size(), err);
-    const std::string header = std::string(kCredit) + "\n" + part.name +
-                               ": derived from BodyParts3D 4.0 (CC BY-SA 2.1 JP, see LICENSE and README.md here).\n" +
-                               "Sources: " + origin + "\n" + stats +
-                               "\nUnits: millimetres, BodyParts3D 4.0 frame (Z up, the body's right at -X, anterior at -Y).";
+    const std::string header =
+        std::string(kCredit) + "\n" + part.name +
+        ": derived from BodyParts3D 4.0 (CC BY-SA 2.1 JP, see LICENSE and README.md here).\n" + "Sources: " + origin +
+        "\n" + stats + "\nUnits: millimetres, BodyParts3D 4.0 frame (Z up, the body's right at -X, anterior at -Y).";
     const fs::path path = fs::path(out_dir) / part.file();
     fs::create_directories(path.parent_path());
     save_obj(d, path.string(), header, 1);
@@ -137,7 +139,8 @@ int run_prepare(const std::string& from, const std::string& out_dir, double erro
 }
 
 int run_joints(const std::string& dir) {
-  const TemplateSkeleton sk = compute_template_skeleton(dir, [](const std::string& s) { std::printf("%s\n", s.c_str()); });
+  const TemplateSkeleton sk =
+      compute_template_skeleton(dir, [](const std::string& s) { std::printf("%s\n", s.c_str()); });
   write_file_atomically((fs::path(dir) / "template.json").string(), template_json(sk).dump(1) + "\n");
   std::printf("aiw_template: wrote %s\n", (fs::path(dir) / "template.json").string().c_str());
   return 0;
@@ -152,7 +155,9 @@ int main(int argc, char** argv) {
   std::string from, out = default_dir, dir = default_dir;
   double error_mm = 1.2;
   CLI::App* prep = app.add_subcommand("prepare", "decimate the BodyParts3D full-body set into the template's parts");
-  prep->add_option("--from", from, "the BodyParts3D 4.0 full-body folder (bones/, muscles/)")->required()->check(CLI::ExistingDirectory);
+  prep->add_option("--from", from, "the BodyParts3D 4.0 full-body folder (bones/, muscles/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   prep->add_option("-o,--output", out, "template folder to write");
   prep->add_option("--error-mm", error_mm, "simplification error bound, millimetres")->default_val(1.2);
   CLI::App* joints = app.add_subcommand("joints", "compute the template skeleton and write template.json");

@@ -23,7 +23,8 @@ namespace aiw::shoulder {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kJointNames = {"thorax", "clavicle", "scapula", "humerus", "forearm", "forearm_end", "thorax_end"};
+const std::vector<std::string> kJointNames = {"thorax",  "clavicle",    "scapula",   "humerus",
+                                              "forearm", "forearm_end", "thorax_end"};
 namespace {
 enum JointIndex { kThorax, kClavicle, kScapula, kHumerus, kForearm, kForearmEnd, kThoraxEnd };
 const int kParent[] = {-1, kThorax, kClavicle, kScapula, kHumerus, kForearm, kThorax};
@@ -70,13 +71,13 @@ Joints place_joints(const TriMesh& clavicle, const TriMesh& humerus, const TriMe
     std::vector<glm::dvec3> p(humerus.positions.begin(), humerus.positions.end());
     std::sort(p.begin(), p.end(), [&](const glm::dvec3& a, const glm::dvec3& b) { return a.z < b.z; });
     p.resize(std::max<size_t>(2, size_t(std::llround(0.05 * double(p.size())))));
-    const auto [lo, hi] = std::minmax_element(p.begin(), p.end(), [](const glm::dvec3& a, const glm::dvec3& b) { return a.x < b.x; });
+    const auto [lo, hi] =
+        std::minmax_element(p.begin(), p.end(), [](const glm::dvec3& a, const glm::dvec3& b) { return a.x < b.x; });
     j.elbow = 0.5 * (*lo + *hi);
   }
   auto lowest = [&](const TriMesh& m) {
-    return glm::dvec3(*std::min_element(m.positions.begin(), m.positions.end(), [](const glm::vec3& a, const glm::vec3& b) {
-      return a.z < b.z;
-    }));
+    return glm::dvec3(*std::min_element(m.positions.begin(), m.positions.end(),
+                                        [](const glm::vec3& a, const glm::vec3& b) { return a.z < b.z; }));
   };
   j.wrist = 0.5 * (lowest(radius) + lowest(ulna));
   auto centroid_on_midline = [&](const TriMesh& m) {
@@ -182,8 +183,7 @@ nlohmann::json build_glb(const BuildOptions& opt, const std::function<void(const
   w.offset *= 0.001, w.close_radius *= 0.001, w.smoothing *= 0.001;
   WrapResult wrapped = wrap_meshes(meshes, w, say);
   const TriMesh& skin = wrapped.mesh;
-  if (!opt.skin_obj.empty())
-    save_obj(skin, opt.skin_obj, "shoulder skin (aiw wrap), glTF frame, metres", 6);
+  if (!opt.skin_obj.empty()) save_obj(skin, opt.skin_obj, "shoulder skin (aiw wrap), glTF frame, metres", 6);
 
   // Joints, in the glTF frame.
   const Joints jm = place_joints(opt.example_dir);
@@ -191,9 +191,9 @@ nlohmann::json build_glb(const BuildOptions& opt, const std::function<void(const
   auto to_gltf = [&](const glm::dvec3& p) { return glm::dvec3(M * glm::dvec4(p, 1.0)); };
   const glm::dvec3 jp[7] = {to_gltf(jm.thorax), to_gltf(jm.sc),    to_gltf(jm.ac),        to_gltf(jm.gh),
                             to_gltf(jm.elbow),  to_gltf(jm.wrist), to_gltf(jm.thorax_end)};
-  say("joints (mm, BodyParts3D frame): thorax " + fmt_mm(jm.thorax) + ", SC " + fmt_mm(jm.sc) + ", AC " + fmt_mm(jm.ac) +
-      ", GH " + fmt_mm(jm.gh) + " (head radius " + std::to_string(jm.humeral_head_radius).substr(0, 5) + "), elbow " +
-      fmt_mm(jm.elbow) + ", wrist " + fmt_mm(jm.wrist) + ", thorax_end " + fmt_mm(jm.thorax_end));
+  say("joints (mm, BodyParts3D frame): thorax " + fmt_mm(jm.thorax) + ", SC " + fmt_mm(jm.sc) + ", AC " +
+      fmt_mm(jm.ac) + ", GH " + fmt_mm(jm.gh) + " (head radius " + std::to_string(jm.humeral_head_radius).substr(0, 5) +
+      "), elbow " + fmt_mm(jm.elbow) + ", wrist " + fmt_mm(jm.wrist) + ", thorax_end " + fmt_mm(jm.thorax_end));
 
   // Rigid initial weights: each skin vertex to the joint of its nearest anatomy bone.
   std::vector<TriangleBvh> bone_bvh;
@@ -405,7 +405,8 @@ LoadedBind load_bind(const std::string& glb, const std::string& manifest) {
 
 }  // namespace
 
-double scapula_weight_over_scapula(const std::string& glb, const std::string& manifest, double radius_mm, size_t* count) {
+double scapula_weight_over_scapula(const std::string& glb, const std::string& manifest, double radius_mm,
+                                   size_t* count) {
   const LoadedBind L = load_bind(glb, manifest);
   const SkinnedPrimitive& p = L.doc.primitives[0];
   const std::vector<uint32_t> over = skin_over_scapula(L.skin, L.scapula->mesh, radius_mm * 0.001);
@@ -464,7 +465,8 @@ BindMeasures measure_bind(const std::string& glb, const MeasureOptions& opt) {
     for (int s = 0; s < kMaxInfluences; ++s)
       if (p.original_joints[v][size_t(s)] == L.scapula_joint) r.scapula_weight_sum += p.original_weights[v][size_t(s)];
     const glm::dvec3 x0(rest[v]);
-    const glm::dvec3 x1 = glm::dvec3(scap_inv * glm::dvec4(glm::dvec3(posed.positions[v]), 1.0));  // in the scapula's frame
+    const glm::dvec3 x1 =
+        glm::dvec3(scap_inv * glm::dvec4(glm::dvec3(posed.positions[v]), 1.0));  // in the scapula's frame
     const double d0 = scapula.nearest(x0).distance, d1 = scapula.nearest(x1).distance;
     gap2 += (d1 - d0) * (d1 - d0);
     drift2 += glm::dot(x1 - x0, x1 - x0);
@@ -481,7 +483,8 @@ BindMeasures measure_bind(const std::string& glb, const MeasureOptions& opt) {
   r.intersections_rest = self_intersections(rest_mesh).size();
   const std::vector<std::pair<uint32_t, uint32_t>> pairs = self_intersections(posed);
   r.intersections_raised = pairs.size();
-  const glm::dvec3 gh = glm::dvec3(glm::inverse(L.doc.skins[size_t(p.skin)].joints[size_t(L.humerus_joint)].inverse_bind)[3]);
+  const glm::dvec3 gh =
+      glm::dvec3(glm::inverse(L.doc.skins[size_t(p.skin)].joints[size_t(L.humerus_joint)].inverse_bind)[3]);
   std::vector<bool> region(L.skin.triangles.size(), false);
   for (size_t i = 0; i < region.size(); ++i) {
     const glm::uvec3& tr = L.skin.triangles[i];

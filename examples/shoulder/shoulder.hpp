@@ -39,7 +39,8 @@ namespace aiw::shoulder {
 glm::dmat4 bodyparts3d_to_gltf();
 
 // Joint names in the glTF, in skin order.
-extern const std::vector<std::string> kJointNames;  // thorax, clavicle, scapula, humerus, forearm, forearm_end, thorax_end
+extern const std::vector<std::string>
+    kJointNames;  // thorax, clavicle, scapula, humerus, forearm, forearm_end, thorax_end
 
 // --- Joint placement rules -------------------------------------------------------------------
 
@@ -63,7 +64,7 @@ struct RaiseArm {
   double abduction_deg = 150;  // arm elevation in the coronal plane at the end (humerus vs thorax)
   double clavicle_deg = 20;    // clavicle elevation at SC at the end (part of the scapulothoracic share)
   double duration_s = 2;
-  int keys = 17;               // key frames, evenly spaced, smoothstep-eased
+  int keys = 17;  // key frames, evenly spaced, smoothstep-eased
   // Scapulohumeral rhythm 2:1: of the abduction, 2/3 at GH and 1/3 scapulothoracic (clavicle
   // elevation at SC plus upward rotation of the scapula at AC). All rotations are about the
   // anterior-posterior axis (glTF +Z), raising the right arm laterally.
@@ -78,10 +79,10 @@ RaiseArmAngles raise_arm_angles(const RaiseArm& a, double t);
 // --- Building examples/shoulder/shoulder.glb --------------------------------------------------
 
 struct BuildOptions {
-  std::string example_dir;     // holds shoulder.anatomy.json, bones/, muscles/, fill/
-  std::string output;          // the .glb to write
-  std::string skin_obj;        // also write the skin as OBJ (glTF frame, metres); empty: not
-  WrapOptions wrap;            // lengths in millimetres (converted to metres inside)
+  std::string example_dir;  // holds shoulder.anatomy.json, bones/, muscles/, fill/
+  std::string output;       // the .glb to write
+  std::string skin_obj;     // also write the skin as OBJ (glTF frame, metres); empty: not
+  WrapOptions wrap;         // lengths in millimetres (converted to metres inside)
   RaiseArm animation;
 };
 // Wraps the manifest's bones and muscles plus fill/*.obj into a skin, places the joints, gives each
@@ -92,12 +93,12 @@ nlohmann::json build_glb(const BuildOptions& options, const std::function<void(c
 // --- Measuring a bind -------------------------------------------------------------------------
 
 struct MeasureOptions {
-  std::string manifest;            // the example's shoulder.anatomy.json (for the scapula mesh)
-  double time = -1;                // animation time of the raised pose; < 0: the end of raise_arm
-  double scapula_radius_mm = 15;   // skin "over the scapula": within this of its posterior surface
-  double region_radius_mm = 120;   // shoulder region (armpit and top of the shoulder): around GH
-  double cap_radius_mm = 60;       // top of the shoulder: skin within this of GH and above it
-  std::string export_prefix;       // write <prefix>rest.obj and <prefix>posed.obj; empty: not
+  std::string manifest;           // the example's shoulder.anatomy.json (for the scapula mesh)
+  double time = -1;               // animation time of the raised pose; < 0: the end of raise_arm
+  double scapula_radius_mm = 15;  // skin "over the scapula": within this of its posterior surface
+  double region_radius_mm = 120;  // shoulder region (armpit and top of the shoulder): around GH
+  double cap_radius_mm = 60;      // top of the shoulder: skin within this of GH and above it
+  std::string export_prefix;      // write <prefix>rest.obj and <prefix>posed.obj; empty: not
 };
 
 // Skin vertices over the scapula: within radius of the scapula triangles whose outward normal points
@@ -106,20 +107,20 @@ std::vector<uint32_t> skin_over_scapula(const TriMesh& skin, const TriMesh& scap
 
 struct BindMeasures {
   std::string file;
-  double time = 0;                   // the raise_arm time measured (s)
+  double time = 0;  // the raise_arm time measured (s)
   size_t vertices_over_scapula = 0;
-  double scapula_weight_sum = 0;     // sum of the scapula joint's weight over those vertices
+  double scapula_weight_sum = 0;  // sum of the scapula joint's weight over those vertices
   double scapula_weight_mean = 0;
-  double scapula_gap_rms_mm = 0;     // RMS change of the distance to the moved scapula, rest -> raised
-  double scapula_drift_rms_mm = 0;   // RMS displacement seen from the scapula's own (moving) frame
-  double volume_ratio = 0;           // enclosed volume raised / rest
-  size_t intersections_rest = 0;     // self-intersecting triangle pairs, whole skin, rest pose
-  size_t intersections_raised = 0;   // the same, raised pose
-  size_t intersections_region = 0;   // raised pose, pairs with both triangles in the shoulder region
-  size_t thorax_vertices = 0;        // skin vertices whose nearest bone at rest is the thorax
-  double thorax_drag_rms_mm = 0;     // their RMS displacement, rest -> raised (the thorax does not move)
-  size_t cap_vertices = 0;           // skin within cap_radius_mm of GH and above it: the top of the shoulder
-  double cap_distance_change_mm = 0; // mean change of their distance to the (moved) GH centre; < 0 sinks in
+  double scapula_gap_rms_mm = 0;      // RMS change of the distance to the moved scapula, rest -> raised
+  double scapula_drift_rms_mm = 0;    // RMS displacement seen from the scapula's own (moving) frame
+  double volume_ratio = 0;            // enclosed volume raised / rest
+  size_t intersections_rest = 0;      // self-intersecting triangle pairs, whole skin, rest pose
+  size_t intersections_raised = 0;    // the same, raised pose
+  size_t intersections_region = 0;    // raised pose, pairs with both triangles in the shoulder region
+  size_t thorax_vertices = 0;         // skin vertices whose nearest bone at rest is the thorax
+  double thorax_drag_rms_mm = 0;      // their RMS displacement, rest -> raised (the thorax does not move)
+  size_t cap_vertices = 0;            // skin within cap_radius_mm of GH and above it: the top of the shoulder
+  double cap_distance_change_mm = 0;  // mean change of their distance to the (moved) GH centre; < 0 sinks in
   nlohmann::json to_json() const;
 };
 

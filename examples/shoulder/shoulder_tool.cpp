@@ -78,8 +78,9 @@ TriMesh decimate(const TriMesh& input, size_t target, double max_error_mm, doubl
   return compact_vertices(d);
 #else
   (void)max_error_mm;
-  fail(ErrorKind::Usage, "aiw_shoulder prepare needs meshoptimizer (apt-get install libmeshoptimizer-dev, then "
-                         "re-run cmake)");
+  fail(ErrorKind::Usage,
+       "aiw_shoulder prepare needs meshoptimizer (apt-get install libmeshoptimizer-dev, then "
+       "re-run cmake)");
 #endif
 }
 
@@ -91,12 +92,13 @@ std::vector<Part> parts() {
                         "FJ826_BP4254_FMA8229_Right_seventh_rib",  "FJ682_BP4282_FMA8283_Right_eighth_rib",
                         "FJ492_BP4288_FMA8364_Right_ninth_rib",    "FJ221_BP4283_FMA8445_Right_tenth_rib",
                         "FJ731_BP4280_FMA8531_Right_eleventh_rib", "FJ828_BP4276_FMA8533_Right_twelfth_rib"};
-  const char* vertebrae[] = {"FJ273_BP4204_FMA9165_First_thoracic_vertebra",   "FJ325_BP4206_FMA9187_Second_thoracic_vertebra",
-                             "FJ222_BP4201_FMA9209_Third_thoracic_vertebra",   "FJ462_BP4203_FMA9248_Fourth_thoracic_vertebra",
-                             "FJ61_BP4198_FMA9922_Fifth_thoracic_vertebra",    "FJ365_BP4195_FMA9945_Sixth_thoracic_vertebra",
-                             "FJ741_BP4199_FMA9968_Seventh_thoracic_vertebra", "FJ355_BP4205_FMA9991_Eighth_thoracic_vertebra",
-                             "FJ392_BP4202_FMA10014_Ninth_thoracic_vertebra",  "FJ250_BP4200_FMA10037_Tenth_thoracic_vertebra",
-                             "FJ586_BP4196_FMA10059_Eleventh_thoracic_vertebra", "FJ703_BP4197_FMA10081_Twelfth_thoracic_vertebra"};
+  const char* vertebrae[] = {
+      "FJ273_BP4204_FMA9165_First_thoracic_vertebra",     "FJ325_BP4206_FMA9187_Second_thoracic_vertebra",
+      "FJ222_BP4201_FMA9209_Third_thoracic_vertebra",     "FJ462_BP4203_FMA9248_Fourth_thoracic_vertebra",
+      "FJ61_BP4198_FMA9922_Fifth_thoracic_vertebra",      "FJ365_BP4195_FMA9945_Sixth_thoracic_vertebra",
+      "FJ741_BP4199_FMA9968_Seventh_thoracic_vertebra",   "FJ355_BP4205_FMA9991_Eighth_thoracic_vertebra",
+      "FJ392_BP4202_FMA10014_Ninth_thoracic_vertebra",    "FJ250_BP4200_FMA10037_Tenth_thoracic_vertebra",
+      "FJ586_BP4196_FMA10059_Eleventh_thoracic_vertebra", "FJ703_BP4197_FMA10081_Twelfth_thoracic_vertebra"};
   for (int i = 0; i < 12; ++i) {
     char name[64];
     std::snprintf(name, sizeof name, "bones/thorax/rib_%02d.obj", i + 1);
@@ -116,38 +118,54 @@ std::vector<Part> parts() {
   p.push_back({"muscles/biceps_brachii.obj", {DEC + "arm__muscle_biceps.obj"}, {}, 2500, "right biceps (arm.glb)"});
   p.push_back({"muscles/brachialis.obj", {V3M + "FJ796_BP2431_FMA37668_Right_brachialis.obj"}, {}, 1500, ""});
   p.push_back({"muscles/triceps_brachii.obj", {DEC + "arm__muscle_triceps.obj"}, {}, 3000, "right triceps (arm.glb)"});
-  p.push_back({"muscles/pectoralis_major.obj", {DEC + "muscles__pectoralis_major.obj"}, {kRightSide}, 3000,
+  p.push_back({"muscles/pectoralis_major.obj",
+               {DEC + "muscles__pectoralis_major.obj"},
+               {kRightSide},
+               3000,
                "right side of the merged muscle (x <= 0)"});
-  p.push_back({"muscles/trapezius.obj", {DEC + "muscles__trapezius.obj"}, {kRightSide, {2, -kInf, 1420}}, 3000,
+  p.push_back({"muscles/trapezius.obj",
+               {DEC + "muscles__trapezius.obj"},
+               {kRightSide, {2, -kInf, 1420}},
+               3000,
                "right side of the merged muscle (x <= 0), cut at the neck (z <= 1420)"});
-  p.push_back({"muscles/latissimus_dorsi.obj", {V3M + "FJ920_BP2402_FMA13358_Right_latissimus_dorsi.obj"},
-               {{2, 1000, kInf}}, 3000, "cut at the level of the twelfth rib (z >= 1000)"});
+  p.push_back({"muscles/latissimus_dorsi.obj",
+               {V3M + "FJ920_BP2402_FMA13358_Right_latissimus_dorsi.obj"},
+               {{2, 1000, kInf}},
+               3000,
+               "cut at the level of the twelfth rib (z >= 1000)"});
   p.push_back({"muscles/supraspinatus.obj", {V3M + "FJ185_BP2409_FMA32544_Right_supraspinatus.obj"}, {}, 1000, ""});
   p.push_back({"muscles/infraspinatus.obj", {V3M + "FJ441_BP2418_FMA32547_Right_infraspinatus.obj"}, {}, 1500, ""});
   p.push_back({"muscles/subscapularis.obj", {V3M + "FJ589_BP2415_FMA13414_Right_subscapularis.obj"}, {}, 1500, ""});
   p.push_back({"muscles/teres_major.obj", {V3M + "FJ552_BP2406_FMA32551_Right_teres_major.obj"}, {}, 1000, ""});
   p.push_back({"muscles/teres_minor.obj", {V3M + "FJ793_BP2412_FMA32553_Right_teres_minor.obj"}, {}, 1000, ""});
-  p.push_back({"muscles/serratus_anterior.obj", {V3M + "FJ327_BP4007_FMA13398_Right_serratus_anterior.obj"}, {}, 3000, ""});
+  p.push_back(
+      {"muscles/serratus_anterior.obj", {V3M + "FJ327_BP4007_FMA13398_Right_serratus_anterior.obj"}, {}, 3000, ""});
   p.push_back({"muscles/rhomboid_major.obj", {V3M + "FJ64_BP4009_FMA13381_Right_rhomboid_major.obj"}, {}, 1000, ""});
   p.push_back({"muscles/rhomboid_minor.obj", {V3M + "FJ126_BP4008_FMA13383_Right_rhomboid_minor.obj"}, {}, 600, ""});
-  p.push_back({"muscles/levator_scapulae.obj", {V3M + "FJ305_BP4010_FMA32540_Right_levator_scapulae.obj"},
-               {{2, -kInf, 1420}}, 800, "cut at the neck (z <= 1420)"});
-  p.push_back({"muscles/coracobrachialis.obj", {V3M + "FJ384_BP2428_FMA37665_Right_coracobrachialis.obj"}, {}, 800, ""});
-  p.push_back({"muscles/pectoralis_minor.obj", {V3M + "FJ26_BP4016_FMA13375_Right_pectoralis_minor.obj"}, {}, 1000, ""});
+  p.push_back({"muscles/levator_scapulae.obj",
+               {V3M + "FJ305_BP4010_FMA32540_Right_levator_scapulae.obj"},
+               {{2, -kInf, 1420}},
+               800,
+               "cut at the neck (z <= 1420)"});
+  p.push_back(
+      {"muscles/coracobrachialis.obj", {V3M + "FJ384_BP2428_FMA37665_Right_coracobrachialis.obj"}, {}, 800, ""});
+  p.push_back(
+      {"muscles/pectoralis_minor.obj", {V3M + "FJ26_BP4016_FMA13375_Right_pectoralis_minor.obj"}, {}, 1000, ""});
   p.push_back({"muscles/subclavius.obj", {V3M + "FJ548_BP4015_FMA13412_Right_subclavius.obj"}, {}, 500, ""});
   p.push_back({"muscles/anconeus.obj", {V3M + "FJ600_BP4032_FMA37705_Right_anconeus.obj"}, {}, 500, ""});
   return p;
 }
 
 std::string header_for(const Part& part, size_t in_tris, size_t out_tris, double err) {
-  std::string h = std::string(kLicenceLine) + "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
+  std::string h =
+      std::string(kLicenceLine) + "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
   h += "Made by `aiw_shoulder prepare` from BodyParts3D anatomy/";
   for (size_t i = 0; i < part.sources.size(); ++i) h += (i ? ", " : "") + part.sources[i];
   h += "\n";
   if (!part.note.empty()) h += part.note + "\n";
   char line[200];
-  std::snprintf(line, sizeof line, "Welded and decimated with meshoptimizer: %zu -> %zu triangles (error %.2f mm).", in_tris,
-                out_tris, err);
+  std::snprintf(line, sizeof line, "Welded and decimated with meshoptimizer: %zu -> %zu triangles (error %.2f mm).",
+                in_tris, out_tris, err);
   h += line;
   h += "\nUnits: millimetres, BodyParts3D frame (Z up, the body's right at -X, anterior at -Y).";
   return h;
@@ -199,13 +217,18 @@ void split_deltoid(const fs::path& anatomy, const fs::path& out_dir, const shoul
     const size_t before = m.triangles.size();
     double err = 0;
     m = decimate(m, 1500, 0.6, &err);
-    Part info{std::string("muscles/deltoid_") + names[k] + ".obj", {src}, {kRightSide}, 1500,
+    Part info{std::string("muscles/deltoid_") + names[k] + ".obj",
+              {src},
+              {kRightSide},
+              1500,
               std::string("the ") + names[k] +
                   " part of the right deltoid (x <= 0): voxels (0.75 mm) whose angle phi around the humeral shaft "
                   "axis, seen from above, from lateral (0) towards anterior (+), is " +
-                  (k == 0 ? "above" : k == 1 ? "between" : "below") + " the angles that cut the volume in thirds (" +
-                  std::to_string(cut_posterior).substr(0, 5) + ", " + std::to_string(cut_anterior).substr(0, 5) +
-                  " deg); surface by marching tetrahedra"};
+                  (k == 0   ? "above"
+                   : k == 1 ? "between"
+                            : "below") +
+                  " the angles that cut the volume in thirds (" + std::to_string(cut_posterior).substr(0, 5) + ", " +
+                  std::to_string(cut_anterior).substr(0, 5) + " deg); surface by marching tetrahedra"};
     write_part(out_dir, info.out, m, header_for(info, before, m.triangles.size(), err));
     size_t n = 0;
     for (uint8_t v : part[k].solid) n += v;
@@ -230,8 +253,8 @@ int run_prepare(const std::string& data, const std::string& out) {
     m = decimate(m, part.target_triangles, 1.0, &err);
     write_part(out_dir, part.out, m, header_for(part, before, m.triangles.size(), err));
     const EdgeTopology t = edge_topology(m);
-    std::printf("  %-36s %6zu -> %5zu triangles (error %.2f mm), %zu boundary edges, %zu components\n", part.out.c_str(),
-                before, m.triangles.size(), err, t.boundary_edges, t.components);
+    std::printf("  %-36s %6zu -> %5zu triangles (error %.2f mm), %zu boundary edges, %zu components\n",
+                part.out.c_str(), before, m.triangles.size(), err, t.boundary_edges, t.components);
     kept[part.out] = m;
   }
   const shoulder::Joints joints = shoulder::place_joints(out);
@@ -246,18 +269,20 @@ int run_prepare(const std::string& data, const std::string& out) {
   const std::string fill_note =
       std::string(kLicenceLine) + "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
   write_part(out_dir, "fill/thorax_fill.obj", thorax_fill,
-             fill_note + "Fill solid for the skin wrap (not a bone): the convex hull of bones/thorax/*.obj and their "
-                         "mirror image (x -> -x), clipped to x <= 0: the right half of the thoracic cavity, which the "
-                         "data leaves empty (no lungs, mediastinum, sternum or costal cartilages). mm, BodyParts3D frame.");
+             fill_note +
+                 "Fill solid for the skin wrap (not a bone): the convex hull of bones/thorax/*.obj and their "
+                 "mirror image (x -> -x), clipped to x <= 0: the right half of the thoracic cavity, which the "
+                 "data leaves empty (no lungs, mediastinum, sternum or costal cartilages). mm, BodyParts3D frame.");
   std::vector<glm::dvec3> forearm;
   for (const char* name : {"bones/radius.obj", "bones/ulna.obj"})
     for (const auto& p : kept[name].positions) forearm.push_back(glm::dvec3(p));
   const TriMesh forearm_fill = convex_hull(forearm);
   write_part(out_dir, "fill/forearm_fill.obj", forearm_fill,
-             fill_note + "Fill solid for the skin wrap (not a bone): the convex hull of bones/radius.obj and "
-                         "bones/ulna.obj, standing in for the forearm muscles the data lacks. mm, BodyParts3D frame.");
-  std::printf("  fill/thorax_fill.obj %zu triangles, fill/forearm_fill.obj %zu triangles\n", thorax_fill.triangles.size(),
-              forearm_fill.triangles.size());
+             fill_note +
+                 "Fill solid for the skin wrap (not a bone): the convex hull of bones/radius.obj and "
+                 "bones/ulna.obj, standing in for the forearm muscles the data lacks. mm, BodyParts3D frame.");
+  std::printf("  fill/thorax_fill.obj %zu triangles, fill/forearm_fill.obj %zu triangles\n",
+              thorax_fill.triangles.size(), forearm_fill.triangles.size());
   return 0;
 }
 
@@ -278,24 +303,35 @@ void print_table(const std::vector<std::string>& labels, const std::vector<shoul
   };
   char over[128];
   std::snprintf(over, sizeof over, "skin vertices over the scapula (<= %.0f mm)", opt.scapula_radius_mm);
-  row(over, [](const shoulder::BindMeasures& x) { return double(x.vertices_over_scapula); }, " %12.0f");
-  row("  mean Scapula weight there", [](const shoulder::BindMeasures& x) { return x.scapula_weight_mean; }, " %12.3f");
-  row("  RMS change of distance to the moved scapula (mm)", [](const shoulder::BindMeasures& x) { return x.scapula_gap_rms_mm; },
+  row(
+      over, [](const shoulder::BindMeasures& x) { return double(x.vertices_over_scapula); }, " %12.0f");
+  row(
+      "  mean Scapula weight there", [](const shoulder::BindMeasures& x) { return x.scapula_weight_mean; }, " %12.3f");
+  row(
+      "  RMS change of distance to the moved scapula (mm)",
+      [](const shoulder::BindMeasures& x) { return x.scapula_gap_rms_mm; }, " %12.2f");
+  row(
+      "  RMS drift in the scapula's frame (mm)", [](const shoulder::BindMeasures& x) { return x.scapula_drift_rms_mm; },
       " %12.2f");
-  row("  RMS drift in the scapula's frame (mm)", [](const shoulder::BindMeasures& x) { return x.scapula_drift_rms_mm; }, " %12.2f");
-  row("enclosed volume, raised / rest", [](const shoulder::BindMeasures& x) { return x.volume_ratio; }, " %12.4f");
-  row("self-intersecting triangle pairs, rest", [](const shoulder::BindMeasures& x) { return double(x.intersections_rest); },
-      " %12.0f");
-  row("self-intersecting triangle pairs, raised", [](const shoulder::BindMeasures& x) { return double(x.intersections_raised); },
-      " %12.0f");
+  row(
+      "enclosed volume, raised / rest", [](const shoulder::BindMeasures& x) { return x.volume_ratio; }, " %12.4f");
+  row(
+      "self-intersecting triangle pairs, rest",
+      [](const shoulder::BindMeasures& x) { return double(x.intersections_rest); }, " %12.0f");
+  row(
+      "self-intersecting triangle pairs, raised",
+      [](const shoulder::BindMeasures& x) { return double(x.intersections_raised); }, " %12.0f");
   char region[128];
   std::snprintf(region, sizeof region, "  of them within %.0f mm of the GH joint (armpit, top)", opt.region_radius_mm);
-  row(region, [](const shoulder::BindMeasures& x) { return double(x.intersections_region); }, " %12.0f");
-  row("thorax skin dragged along: RMS displacement (mm)", [](const shoulder::BindMeasures& x) { return x.thorax_drag_rms_mm; },
-      " %12.2f");
+  row(
+      region, [](const shoulder::BindMeasures& x) { return double(x.intersections_region); }, " %12.0f");
+  row(
+      "thorax skin dragged along: RMS displacement (mm)",
+      [](const shoulder::BindMeasures& x) { return x.thorax_drag_rms_mm; }, " %12.2f");
   char cap[128];
   std::snprintf(cap, sizeof cap, "top of the shoulder (<= %.0f mm above GH): distance to GH (mm)", opt.cap_radius_mm);
-  row(cap, [](const shoulder::BindMeasures& x) { return x.cap_distance_change_mm; }, " %+12.2f");
+  row(
+      cap, [](const shoulder::BindMeasures& x) { return x.cap_distance_change_mm; }, " %+12.2f");
 }
 
 }  // namespace
@@ -306,8 +342,11 @@ int main(int argc, char** argv) {
   const std::string default_example = std::string(AIW_SOURCE_DIR) + "/examples/shoulder";
 
   std::string data, prep_out = default_example;
-  CLI::App* prep = app.add_subcommand("prepare", "make examples/shoulder/{bones,muscles,fill} from the BodyParts3D data");
-  prep->add_option("--data", data, "the BodyParts3D data folder (holds anatomy/*.obj)")->required()->check(CLI::ExistingDirectory);
+  CLI::App* prep =
+      app.add_subcommand("prepare", "make examples/shoulder/{bones,muscles,fill} from the BodyParts3D data");
+  prep->add_option("--data", data, "the BodyParts3D data folder (holds anatomy/*.obj)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   prep->add_option("--out", prep_out, "the example folder to write")->default_val(default_example);
 
   shoulder::BuildOptions build;
@@ -316,7 +355,9 @@ int main(int argc, char** argv) {
   build.wrap.resolution = 448;
   std::string build_report;
   CLI::App* b = app.add_subcommand("build", "make shoulder.glb (skin, skeleton, raise_arm) from the example's files");
-  b->add_option("--example", build.example_dir, "the example folder")->default_val(default_example)->check(CLI::ExistingDirectory);
+  b->add_option("--example", build.example_dir, "the example folder")
+      ->default_val(default_example)
+      ->check(CLI::ExistingDirectory);
   b->add_option("-o,--output", build.output, "the glTF to write")->default_val(default_example + "/shoulder.glb");
   b->add_option("--resolution", build.wrap.resolution, "wrap voxels along the longest axis")->default_val(448);
   b->add_option("--offset", build.wrap.offset, "skin offset, mm")->default_val(4.0);
@@ -333,10 +374,12 @@ int main(int argc, char** argv) {
   std::string example = default_example;
   CLI::App* meas = app.add_subcommand("measure", "measure binds of shoulder.glb through raise_arm");
   meas->add_option("bound", bound, "bound glTF files (aiw bind outputs)")->required()->check(CLI::ExistingFile);
-  meas->add_option("--example", example, "the example folder (for shoulder.anatomy.json)")->default_val(default_example);
+  meas->add_option("--example", example, "the example folder (for shoulder.anatomy.json)")
+      ->default_val(default_example);
   meas->add_option("--labels", labels, "column labels, comma-separated (default: file names)")->delimiter(',');
   meas->add_option("--time", mopt.time, "animation time of the raised pose, s (default: the end)");
-  meas->add_option("--radius", mopt.scapula_radius_mm, "skin within this of the scapula's posterior surface, mm")->default_val(15.0);
+  meas->add_option("--radius", mopt.scapula_radius_mm, "skin within this of the scapula's posterior surface, mm")
+      ->default_val(15.0);
   meas->add_option("--region", mopt.region_radius_mm, "shoulder region radius around GH, mm")->default_val(120.0);
   meas->add_option("--cap", mopt.cap_radius_mm, "top-of-the-shoulder radius around GH, mm")->default_val(60.0);
   meas->add_option("--json", json_out, "write the measures as JSON");
@@ -347,7 +390,8 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("prepare")) return run_prepare(data, prep_out);
     if (app.got_subcommand("build")) {
-      const nlohmann::json rep = shoulder::build_glb(build, [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); });
+      const nlohmann::json rep =
+          shoulder::build_glb(build, [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); });
       if (!build_report.empty()) write_file_atomically(build_report, rep.dump(2) + "\n");
       return 0;
     }

@@ -35,17 +35,25 @@ ArmRaise plan_arm_raise(const GltfDocument& doc, const Humanoid& h, int skin_ind
     r.rest_elevation_deg[side] = rest;
     const double delta = std::max(0.0, o.elevation_deg - rest);
     const double sign = side == 0 ? -1.0 : 1.0;  // about anterior: the right arm rises with a negative angle
-    if (cl >= 0) r.joints.push_back({skin.joints[size_t(cl)].node, skin.joints[size_t(cl)].name, sign * delta / 3, local_axis(skin.joints[size_t(cl)], h.anterior)});
+    if (cl >= 0)
+      r.joints.push_back({skin.joints[size_t(cl)].node, skin.joints[size_t(cl)].name, sign * delta / 3,
+                          local_axis(skin.joints[size_t(cl)], h.anterior)});
     const double at_gh = cl >= 0 ? 2 * delta / 3 : delta;
-    r.joints.push_back({skin.joints[size_t(ua)].node, skin.joints[size_t(ua)].name, sign * at_gh, local_axis(skin.joints[size_t(ua)], h.anterior)});
+    r.joints.push_back({skin.joints[size_t(ua)].node, skin.joints[size_t(ua)].name, sign * at_gh,
+                        local_axis(skin.joints[size_t(ua)], h.anterior)});
   }
   return r;
 }
 
 nlohmann::json ArmRaise::pose_file() const {
   nlohmann::json rot = nlohmann::json::object();
-  for (const auto& j : joints) rot[j.name] = {{"axis", {j.local_axis.x, j.local_axis.y, j.local_axis.z}}, {"degrees", j.degrees}};
-  return {{"aiw_pose", 1}, {"_what", "arm raise (aiw anatomy raise-arm): clavicle a third, upper arm two thirds of the rotation to 150 degrees of elevation"}, {"rotations", rot}};
+  for (const auto& j : joints)
+    rot[j.name] = {{"axis", {j.local_axis.x, j.local_axis.y, j.local_axis.z}}, {"degrees", j.degrees}};
+  return {{"aiw_pose", 1},
+          {"_what",
+           "arm raise (aiw anatomy raise-arm): clavicle a third, upper arm two thirds of the rotation to 150 degrees "
+           "of elevation"},
+          {"rotations", rot}};
 }
 
 std::vector<NodePose> ArmRaise::pose(const GltfDocument& doc, double fraction) const {
@@ -53,8 +61,10 @@ std::vector<NodePose> ArmRaise::pose(const GltfDocument& doc, double fraction) c
   for (const auto& j : joints) {
     const glm::dquat q = glm::angleAxis(glm::radians(j.degrees * fraction), j.local_axis);
     NodePose& n = nodes[size_t(j.node)];
-    if (n.has_matrix) n.matrix = n.matrix * glm::mat4_cast(q);
-    else n.rotation = n.rotation * q;
+    if (n.has_matrix)
+      n.matrix = n.matrix * glm::mat4_cast(q);
+    else
+      n.rotation = n.rotation * q;
   }
   return nodes;
 }

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "io/gltf_io.hpp"
-#include "rig/posing.hpp"
 #include "rig/humanoid.hpp"
+#include "rig/posing.hpp"
 
 namespace aiw {
 
@@ -27,16 +27,16 @@ struct ArmRaiseOptions {
 };
 
 struct ArmRaiseJoint {
-  int node = -1;            // glTF node
+  int node = -1;  // glTF node
   std::string name;
-  double degrees = 0;       // signed, about local_axis
+  double degrees = 0;  // signed, about local_axis
   glm::dvec3 local_axis{0, 0, 1};
 };
 
 struct ArmRaise {
-  std::vector<ArmRaiseJoint> joints;  // clavicle (if any) and upper arm, per raised side
+  std::vector<ArmRaiseJoint> joints;      // clavicle (if any) and upper arm, per raised side
   double rest_elevation_deg[2] = {0, 0};  // right, left
-  nlohmann::json pose_file() const;   // {"aiw_pose": 1, "rotations": {...}}
+  nlohmann::json pose_file() const;       // {"aiw_pose": 1, "rotations": {...}}
   // The rest pose with the raise applied at fraction f of its full angle.
   std::vector<NodePose> pose(const GltfDocument& doc, double fraction = 1.0) const;
 };

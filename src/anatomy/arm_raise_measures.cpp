@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "pipeline/skin_union.hpp"
 #include "anatomy/mesh_measure.hpp"
 #include "anatomy/mesh_query.hpp"
 #include "cpu/lbs.hpp"
+#include "pipeline/skin_union.hpp"
 
 namespace aiw {
 namespace {
@@ -27,8 +27,10 @@ Posed pose_skins(const GltfDocument& doc, int skin, const ArmRaise& raise) {
     TriMesh bind, rest, raised;
     bind.positions = p.positions;
     bind.triangles = rest.triangles = raised.triangles = p.triangles;
-    rest.positions = skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, rest_world));
-    raised.positions = skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, raised_world));
+    rest.positions =
+        skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, rest_world));
+    raised.positions =
+        skin_positions(p.positions, p.original_joints, p.original_weights, skin_matrices(doc, p.skin, raised_world));
     for (auto& v : rest.positions) v = glm::vec3(world_to_bind * glm::dvec4(glm::dvec3(v), 1.0));
     for (auto& v : raised.positions) v = glm::vec3(world_to_bind * glm::dvec4(glm::dvec3(v), 1.0));
     out.bind.append(bind);
@@ -58,7 +60,8 @@ ArmRaiseMeasures measure_arm_raise(const GltfDocument& doc, const Anatomy& anato
   m.file = doc.path;
   const Posed P = pose_skins(doc, skin, raise);
   double lo = INFINITY, hi = -INFINITY;
-  for (const auto& v : P.bind.positions) lo = std::min(lo, glm::dot(glm::dvec3(v), h.up)), hi = std::max(hi, glm::dot(glm::dvec3(v), h.up));
+  for (const auto& v : P.bind.positions)
+    lo = std::min(lo, glm::dot(glm::dvec3(v), h.up)), hi = std::max(hi, glm::dot(glm::dvec3(v), h.up));
   m.height = hi - lo;
   m.volume_ratio = signed_volume(P.raised) / signed_volume(P.rest);
   // Chest: nearest fitted bone is a thorax bone.
@@ -100,7 +103,8 @@ ArmRaiseMeasures measure_arm_raise(const GltfDocument& doc, const Anatomy& anato
       const glm::dvec3 x(P.bind.positions[v]);
       if (glm::dot(x - gh, h.up) <= 0 || glm::length(x - gh) > radius) continue;
       ++m.cap_vertices;
-      change += glm::length(glm::dvec3(P.raised.positions[v]) - gh_raised) - glm::length(glm::dvec3(P.rest.positions[v]) - gh_rest);
+      change += glm::length(glm::dvec3(P.raised.positions[v]) - gh_raised) -
+                glm::length(glm::dvec3(P.rest.positions[v]) - gh_rest);
     }
   }
   if (m.cap_vertices) m.cap_distance_change = change / double(m.cap_vertices);

@@ -20,12 +20,12 @@ namespace aiw {
 
 struct ArmRaiseMeasures {
   std::string file;
-  double height = 0;                 // of the skin along up, skin units
+  double height = 0;  // of the skin along up, skin units
   size_t thorax_vertices = 0;
-  double thorax_drag_rms = 0;        // skin units
+  double thorax_drag_rms = 0;  // skin units
   double volume_ratio = 0;
   size_t cap_vertices = 0;
-  double cap_distance_change = 0;    // skin units
+  double cap_distance_change = 0;  // skin units
   nlohmann::json to_json() const;
 };
 

@@ -62,8 +62,8 @@ struct Decimator {
   std::vector<bool> face_alive;
   std::vector<std::vector<uint32_t>> vf;  // per vertex: the faces that use it (dead ones dropped lazily)
   std::vector<Quadric> Q;
-  std::vector<bool> locked;               // on an open boundary
-  std::vector<uint32_t> stamp;            // bumped when a vertex's neighbourhood changes
+  std::vector<bool> locked;     // on an open boundary
+  std::vector<uint32_t> stamp;  // bumped when a vertex's neighbourhood changes
   std::vector<bool> removed;
   std::priority_queue<Candidate> heap;
   size_t alive = 0;

@@ -51,8 +51,13 @@ json joints_report(const TemplateSkeleton& t, const Landmarks& L) {
   json out = json::array();
   for (const auto& [name, p] : t.joints) {
     const auto it = L.find(name);
-    if (it == L.end()) out.push_back({{"template_joint", name}, {"matched", false}, {"source", "not matched"}});
-    else out.push_back({{"template_joint", name}, {"matched", true}, {"source", it->second.source}, {"position", vec_json(it->second.p)}});
+    if (it == L.end())
+      out.push_back({{"template_joint", name}, {"matched", false}, {"source", "not matched"}});
+    else
+      out.push_back({{"template_joint", name},
+                     {"matched", true},
+                     {"source", it->second.source},
+                     {"position", vec_json(it->second.p)}});
   }
   return out;
 }
@@ -66,8 +71,10 @@ json rig_report(const Skin& skin, const Humanoid& h) {
   }
   json extras = json::array();
   for (int j : h.extras) extras.push_back(skin.joints[size_t(j)].name);
-  return {{"method", h.method}, {"front_from", h.facing}, {"up", vec_json(h.up)}, {"anterior", vec_json(h.anterior)},
-          {"right", vec_json(h.right)}, {"roles", roles}, {"extras_keep_gvb", extras}, {"notes", h.notes}};
+  return {{"method", h.method},         {"front_from", h.facing},
+          {"up", vec_json(h.up)},       {"anterior", vec_json(h.anterior)},
+          {"right", vec_json(h.right)}, {"roles", roles},
+          {"extras_keep_gvb", extras},  {"notes", h.notes}};
 }
 
 // Explicit beta values from the full-body preset, by each bone's preset name; every muscle is named at
@@ -85,7 +92,8 @@ json beta_values(const std::vector<FittedBone>& bones, const std::vector<std::st
     const int col = index(p->bones, b.beta_name);
     for (size_t m = 0; m < muscles.size() && col >= 0; ++m) {
       const int row = index(p->muscles, muscles[m]);
-      if (row >= 0 && p->beta[size_t(col)][size_t(row)] != 0) values[b.name][muscles[m]] = p->beta[size_t(col)][size_t(row)], named[m] = true;
+      if (row >= 0 && p->beta[size_t(col)][size_t(row)] != 0)
+        values[b.name][muscles[m]] = p->beta[size_t(col)][size_t(row)], named[m] = true;
     }
   }
   for (size_t m = 0; m < muscles.size() && !bones.empty(); ++m)
@@ -102,8 +110,8 @@ const char* kCredit =
     "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
 
 // The manifest and its mesh files: one bone entry per driven joint, one muscle entry per kept muscle.
-void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vector<FittedBone>& bones, const Skin& skin,
-              const std::string& input) {
+void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vector<FittedBone>& bones,
+              const Skin& skin, const std::string& input) {
   const std::string header = std::string(kCredit) + "\nFitted into " + input +
                              " by `aiw anatomy fit` (derived from BodyParts3D 4.0, CC BY-SA 2.1 JP).\n"
                              "Units and frame: the skin's bind space.";
@@ -114,13 +122,18 @@ void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vec
     std::string from;
     for (const auto& n : b.parts) from += (from.empty() ? "" : ", ") + n;
     f.header += "\nBone '" + b.name + "' driving joint " + skin.joints[size_t(b.joint)].name + ": " + from;
-    jb.push_back({{"name", b.name}, {"joint", skin.joints[size_t(b.joint)].name}, {"skin", r.skins.front()}, {"meshes", {f.path}}, {"_parts", from}});
+    jb.push_back({{"name", b.name},
+                  {"joint", skin.joints[size_t(b.joint)].name},
+                  {"skin", r.skins.front()},
+                  {"meshes", {f.path}},
+                  {"_parts", from}});
     r.meshes.push_back(std::move(f));
   }
   std::vector<std::string> muscles;
   for (const auto& p : parts) {
     if (p.part->kind != PartKind::Muscle || !p.dropped.empty()) continue;
-    FitMesh f{"muscles/" + snake_case(p.part->name) + ".obj", p.mesh, false, header + "\nMuscle group '" + p.part->name + "'"};
+    FitMesh f{"muscles/" + snake_case(p.part->name) + ".obj", p.mesh, false,
+              header + "\nMuscle group '" + p.part->name + "'"};
     jm.push_back({{"name", p.part->name}, {"meshes", {f.path}}});
     muscles.push_back(p.part->name);
     r.meshes.push_back(std::move(f));
@@ -133,8 +146,9 @@ void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vec
                 {"_units", "the meshes are already in the skin's bind frame and units; no transform"},
                 {"bones", jb},
                 {"muscles", jm},
-                {"beta", {{"_note", "the full-body preset's values (docs/anatomy-manifest.md), by each bone's group"},
-                          {"values", beta_values(bones, muscles)}}}};
+                {"beta",
+                 {{"_note", "the full-body preset's values (docs/anatomy-manifest.md), by each bone's group"},
+                  {"values", beta_values(bones, muscles)}}}};
 }
 
 // Totals of the inside-skin figures over the kept parts.
@@ -150,17 +164,24 @@ json inside_totals(const json& per_part, const std::vector<FittedPart>& parts) {
     (bone ? bg : mg) += e["with_gap"].get<size_t>();
   }
   auto share = [](size_t a, size_t b) { return b ? double(a) / double(b) : 1.0; };
-  return {{"bone_voxels", bv}, {"bone_voxels_inside_skin", bi}, {"bone_voxels_with_gap", bg},
-          {"muscle_voxels", mv}, {"muscle_voxels_inside_skin", mi}, {"muscle_voxels_with_gap", mg},
-          {"bone_share_inside", share(bi, bv)}, {"bone_share_with_gap", share(bg, bv)},
-          {"muscle_share_inside", share(mi, mv)}, {"muscle_share_with_gap", share(mg, mv)}};
+  return {{"bone_voxels", bv},
+          {"bone_voxels_inside_skin", bi},
+          {"bone_voxels_with_gap", bg},
+          {"muscle_voxels", mv},
+          {"muscle_voxels_inside_skin", mi},
+          {"muscle_voxels_with_gap", mg},
+          {"bone_share_inside", share(bi, bv)},
+          {"bone_share_with_gap", share(bg, bv)},
+          {"muscle_share_inside", share(mi, mv)},
+          {"muscle_share_with_gap", share(mg, mv)}};
 }
 
 json parts_report(const std::vector<FittedPart>& parts, const std::vector<FittedBone>& bones, const Skin& skin) {
   json out = json::array();
   for (size_t i = 0; i < parts.size(); ++i) {
     const FittedPart& p = parts[i];
-    json e = {{"part", p.part->name}, {"kind", p.part->kind == PartKind::Bone ? "bone" : "muscle"}, {"segments", p.segments}};
+    json e = {
+        {"part", p.part->name}, {"kind", p.part->kind == PartKind::Bone ? "bone" : "muscle"}, {"segments", p.segments}};
     if (!p.dropped.empty()) e["dropped"] = p.dropped;
     for (const auto& b : bones)
       if (std::find(b.parts.begin(), b.parts.end(), p.part->name) != b.parts.end())
@@ -191,7 +212,9 @@ FitResult fit_anatomy(const GltfDocument& doc, const FitOptions& opt, Progress& 
   progress.end();
   progress.stage("anatomy fit: segment maps and girth");
   Landmarks L = character_landmarks(t, skin, h, c.pose.position, c.mesh.positions);
-  const auto solid = [&](const glm::ivec3& v) { return field.cls[size_t(grid.index(v.x, v.y, v.z))] != VoxelClass::Exterior; };
+  const auto solid = [&](const glm::ivec3& v) {
+    return field.cls[size_t(grid.index(v.x, v.y, v.z))] != VoxelClass::Exterior;
+  };
   const SegmentMaps maps = build_segment_maps(t, L, h.up, h.anterior, grid, solid);
   progress.end();
   progress.stage("anatomy fit: move " + std::to_string(t.parts.size()) + " parts");
@@ -202,7 +225,8 @@ FitResult fit_anatomy(const GltfDocument& doc, const FitOptions& opt, Progress& 
   progress.end();
   std::vector<std::string> notes = h.notes;
   const std::vector<FittedBone> bones = assign_bones(t, maps, h, skin, c.pose.position, parts, notes);
-  if (bones.empty()) fail(ErrorKind::Bind, doc.path + ": the anatomy fit placed no bone inside the skin; bind without --anatomy (GVB)");
+  if (bones.empty())
+    fail(ErrorKind::Bind, doc.path + ": the anatomy fit placed no bone inside the skin; bind without --anatomy (GVB)");
   assemble(r, parts, bones, skin, doc.path);
   json seg = json::object();
   for (const auto& [name, m] : maps) seg[name] = m.to_json();
@@ -210,11 +234,21 @@ FitResult fit_anatomy(const GltfDocument& doc, const FitOptions& opt, Progress& 
   for (const auto& s : t.segments)
     if (s.family.empty() && !maps.count(s.name)) missing.push_back(s.name);
   const json totals = inside_totals(inside, parts);
-  r.report = {{"aiw_fit_report", 1}, {"input", doc.path}, {"template", t.dir}, {"resolution", opt.resolution},
+  r.report = {{"aiw_fit_report", 1},
+              {"input", doc.path},
+              {"template", t.dir},
+              {"resolution", opt.resolution},
               {"grid", {{"dims", {grid.dims.x, grid.dims.y, grid.dims.z}}, {"voxel_width", grid.width}}},
-              {"skin", c.skin}, {"skins", c.skins}, {"rig", rig_report(skin, h)}, {"template_joints", joints_report(t, L)},
-              {"segments", seg}, {"segments_without_joints", missing}, {"parts", parts_report(parts, bones, skin)},
-              {"inside_skin", inside}, {"inside_totals", totals}, {"notes", notes}};
+              {"skin", c.skin},
+              {"skins", c.skins},
+              {"rig", rig_report(skin, h)},
+              {"template_joints", joints_report(t, L)},
+              {"segments", seg},
+              {"segments_without_joints", missing},
+              {"parts", parts_report(parts, bones, skin)},
+              {"inside_skin", inside},
+              {"inside_totals", totals},
+              {"notes", notes}};
   size_t kept = 0;
   for (const auto& p : parts) kept += p.dropped.empty();
   char line[320];

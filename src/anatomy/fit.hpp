@@ -21,7 +21,7 @@
 namespace aiw {
 
 struct FitOptions {
-  int resolution = 256;      // of the voxel grid the fit measures and checks on (use the bind's)
+  int resolution = 256;  // of the voxel grid the fit measures and checks on (use the bind's)
   RigOptions rig;
   std::string template_dir;  // empty: default_template_dir()
   int threads = 0;
@@ -39,10 +39,10 @@ struct FitResult {
   nlohmann::json report;    // what was matched, moved, pressed and dropped, the inside-skin figures, timings
   std::vector<FitMesh> meshes;
   std::vector<std::string> warnings;
-  int skin = -1;            // the main skin (most triangles)
-  std::vector<int> skins;   // the skins over its skeleton, increasing; the manifest names the first
-  std::string summary;      // one line for people
-  TriMesh skin_mesh;        // the character's skin (for pictures)
+  int skin = -1;                              // the main skin (most triangles)
+  std::vector<int> skins;                     // the skins over its skeleton, increasing; the manifest names the first
+  std::string summary;                        // one line for people
+  TriMesh skin_mesh;                          // the character's skin (for pictures)
   glm::dvec3 up{0, 1, 0}, anterior{0, 0, 1};  // the character's frame, as the fit found it
 };
 

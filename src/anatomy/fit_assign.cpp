@@ -10,9 +10,9 @@
 namespace aiw {
 namespace {
 
-const std::vector<std::string> kPriority = {"head",    "neck",    "thorax", "lumbar", "pelvis", "shoulder girdle",
-                                            "scapula", "clavicle", "humerus", "forearm", "hand",  "femur",
-                                            "shank",   "patella", "foot",   "toes",   "fingers", "jaw"};
+const std::vector<std::string> kPriority = {"head",    "neck",     "thorax",  "lumbar",  "pelvis",  "shoulder girdle",
+                                            "scapula", "clavicle", "humerus", "forearm", "hand",    "femur",
+                                            "shank",   "patella",  "foot",    "toes",    "fingers", "jaw"};
 
 std::string title_of(const std::string& group) {
   if (group == "lumbar") return "lumbar spine";
@@ -20,8 +20,8 @@ std::string title_of(const std::string& group) {
 }
 
 struct Chain {
-  std::vector<int> joints;        // axial drivers, from the bottom up
-  std::vector<glm::dvec3> points; // their positions and, last, where the top one's piece ends
+  std::vector<int> joints;         // axial drivers, from the bottom up
+  std::vector<glm::dvec3> points;  // their positions and, last, where the top one's piece ends
 };
 
 Chain axial_chain(const Humanoid& h, const std::vector<glm::dvec3>& p, const SegmentMaps& maps) {
@@ -30,14 +30,20 @@ Chain axial_chain(const Humanoid& h, const std::vector<glm::dvec3>& p, const Seg
     const auto it = h.roles.find(role);
     if (it != h.roles.end()) c.joints.insert(c.joints.end(), it->second.begin(), it->second.end());
   }
-  std::stable_sort(c.joints.begin(), c.joints.end(), [&](int a, int b) { return glm::dot(p[size_t(a)], h.up) < glm::dot(p[size_t(b)], h.up); });
+  std::stable_sort(c.joints.begin(), c.joints.end(),
+                   [&](int a, int b) { return glm::dot(p[size_t(a)], h.up) < glm::dot(p[size_t(b)], h.up); });
   for (int j : c.joints) c.points.push_back(p[size_t(j)]);
   if (c.joints.empty()) return c;
   const int t1 = h.role_joint("spine_t1");
   if (c.joints.back() == h.role_joint("head") && maps.count("head"))
-    c.points.push_back(maps.at("head").cf.origin + maps.at("head").cf.axis * (maps.at("head").tf.length * maps.at("head").along));
-  else if (t1 >= 0) c.points.push_back(p[size_t(t1)]);
-  else c.points.push_back(c.points.back() + h.up * (c.points.size() > 1 ? glm::length(c.points.back() - c.points[c.points.size() - 2]) : 1.0));
+    c.points.push_back(maps.at("head").cf.origin +
+                       maps.at("head").cf.axis * (maps.at("head").tf.length * maps.at("head").along));
+  else if (t1 >= 0)
+    c.points.push_back(p[size_t(t1)]);
+  else
+    c.points.push_back(c.points.back() +
+                       h.up *
+                           (c.points.size() > 1 ? glm::length(c.points.back() - c.points[c.points.size() - 2]) : 1.0));
   return c;
 }
 
@@ -82,7 +88,8 @@ struct Piece {
 std::map<int, TriMesh> slabs(const TriMesh& m, const Chain& c, const glm::dvec3& up, double floor) {
   std::map<int, TriMesh> out;
   for (const auto& t : m.triangles) {
-    const double h = glm::dot((glm::dvec3(m.positions[t.x]) + glm::dvec3(m.positions[t.y]) + glm::dvec3(m.positions[t.z])) / 3.0, up);
+    const double h = glm::dot(
+        (glm::dvec3(m.positions[t.x]) + glm::dvec3(m.positions[t.y]) + glm::dvec3(m.positions[t.z])) / 3.0, up);
     if (h < floor) continue;
     size_t k = 0;
     while (k + 1 < c.joints.size() && glm::dot(c.points[k + 1], up) <= h) ++k;
@@ -117,7 +124,8 @@ TriMesh up_to_child(const TriMesh& m, int joint, const Skin& skin, const std::ve
   TriMesh out;
   out.positions = m.positions;
   for (const auto& t : m.triangles) {
-    const glm::dvec3 c = (glm::dvec3(m.positions[t.x]) + glm::dvec3(m.positions[t.y]) + glm::dvec3(m.positions[t.z])) / 3.0;
+    const glm::dvec3 c =
+        (glm::dvec3(m.positions[t.x]) + glm::dvec3(m.positions[t.y]) + glm::dvec3(m.positions[t.z])) / 3.0;
     if (glm::dot(c - a, d) <= len2) out.triangles.push_back(t);
   }
   return out.triangles.empty() ? m : compact_vertices(out);
@@ -147,17 +155,20 @@ FittedBone make_bone(int joint, const std::vector<Piece>& pieces, const std::vec
   for (const auto& [g, n] : triangles)
     if (main.empty() || n > triangles[main] || (n == triangles[main] && rank(g) < rank(main))) main = g;
   std::string name = title_of(main);
-  const bool midline = main == "head" || main == "neck" || main == "thorax" || main == "lumbar" || main == "pelvis" || main == "jaw";
-  if (midline) name[0] = char(std::toupper(static_cast<unsigned char>(name[0])));
-  else name.insert(0, side_of[main] == 'L' ? "Left " : "Right ");
+  const bool midline =
+      main == "head" || main == "neck" || main == "thorax" || main == "lumbar" || main == "pelvis" || main == "jaw";
+  if (midline)
+    name[0] = char(std::toupper(static_cast<unsigned char>(name[0])));
+  else
+    name.insert(0, side_of[main] == 'L' ? "Left " : "Right ");
   b.name = b.beta_name = name;
   return b;
 }
 
 }  // namespace
 
-std::vector<FittedBone> assign_bones(const TemplateSkeleton& t, const SegmentMaps& maps, const Humanoid& h, const Skin& skin,
-                                     const std::vector<glm::dvec3>& p, std::vector<FittedPart>& parts,
+std::vector<FittedBone> assign_bones(const TemplateSkeleton& t, const SegmentMaps& maps, const Humanoid& h,
+                                     const Skin& skin, const std::vector<glm::dvec3>& p, std::vector<FittedPart>& parts,
                                      std::vector<std::string>& notes) {
   (void)t;
   const Chain chain = axial_chain(h, p, maps);
@@ -177,8 +188,10 @@ std::vector<FittedBone> assign_bones(const TemplateSkeleton& t, const SegmentMap
       f.dropped = "the rig's finger joints keep their own segments (one fingers mesh cannot drive them)";
       continue;
     }
-    if (tp.group == "jaw") joint = h.has("jaw") ? h.role_joint("jaw") : h.role_joint("head"), merged = !h.has("jaw");
-    else if (tp.level == "skull" && h.has("head")) joint = h.role_joint("head");
+    if (tp.group == "jaw")
+      joint = h.has("jaw") ? h.role_joint("jaw") : h.role_joint("head"), merged = !h.has("jaw");
+    else if (tp.level == "skull" && h.has("head"))
+      joint = h.role_joint("head");
     else if (!tp.level.empty() && !chain.joints.empty()) {
       for (auto& [j, piece] : slabs(f.mesh, chain, h.up, floor)) by_joint[j].push_back({i, std::move(piece)});
       continue;
@@ -189,7 +202,9 @@ std::vector<FittedBone> assign_bones(const TemplateSkeleton& t, const SegmentMap
       f.dropped = "no joint to drive";
       continue;
     }
-    if (merged) notes.push_back(tp.name + ": the rig has no joint of its own for it; merged into " + skin.joints[size_t(joint)].name);
+    if (merged)
+      notes.push_back(tp.name + ": the rig has no joint of its own for it; merged into " +
+                      skin.joints[size_t(joint)].name);
     const bool long_bone = tp.group != "jaw" && tp.group != "clavicle" && tp.group != "scapula" && tp.level.empty();
     by_joint[joint].push_back({i, long_bone ? up_to_child(f.mesh, joint, skin, p) : f.mesh});
   }
@@ -202,7 +217,8 @@ std::vector<FittedBone> assign_bones(const TemplateSkeleton& t, const SegmentMap
     if (!fresh && bones[i].parts.size() > bones[it->second].parts.size()) it->second = i;
   }
   for (size_t i = 0; i < bones.size(); ++i)
-    if (keeper[bones[i].beta_name] != i) bones[i].name = bones[i].beta_name + " (" + skin.joints[size_t(bones[i].joint)].name + ")";
+    if (keeper[bones[i].beta_name] != i)
+      bones[i].name = bones[i].beta_name + " (" + skin.joints[size_t(bones[i].joint)].name + ")";
   return bones;
 }
 

@@ -19,7 +19,8 @@ Character character_of(const GltfDocument& doc) {
     fail(ErrorKind::Input, doc.path + ": no skinned triangles; the anatomy fit needs a skinned mesh");
   c.skin = int(most - triangles.begin());
   for (size_t s = 0; s < doc.skins.size(); ++s)
-    if (triangles[s] > 0 && (int(s) == c.skin || same_skeleton(doc.skins[s], doc.skins[size_t(c.skin)]))) c.skins.push_back(int(s));
+    if (triangles[s] > 0 && (int(s) == c.skin || same_skeleton(doc.skins[s], doc.skins[size_t(c.skin)])))
+      c.skins.push_back(int(s));
   for (const auto& p : doc.primitives) {
     if (std::find(c.skins.begin(), c.skins.end(), p.skin) == c.skins.end()) continue;
     TriMesh m;

@@ -14,10 +14,10 @@
 namespace aiw {
 
 struct Character {
-  int skin = -1;                 // the main skin (index into doc.skins)
-  std::vector<int> skins;        // it and every skin that shares its skeleton
-  TriMesh mesh;                  // every primitive of those skins, merged (not welded), bind space
-  BindPose pose;                 // the main skin's joints (placeholder inverse bind matrices repaired)
+  int skin = -1;           // the main skin (index into doc.skins)
+  std::vector<int> skins;  // it and every skin that shares its skeleton
+  TriMesh mesh;            // every primitive of those skins, merged (not welded), bind space
+  BindPose pose;           // the main skin's joints (placeholder inverse bind matrices repaired)
   std::vector<std::string> warnings;
 };
 

@@ -20,7 +20,8 @@ std::map<std::string, std::unique_ptr<TriangleBvh>> segment_bones(const Template
   return out;
 }
 
-TriMesh blend_muscle(const TriMesh& m, const std::vector<const SegmentMap*>& maps, const std::vector<const TriangleBvh*>& bones) {
+TriMesh blend_muscle(const TriMesh& m, const std::vector<const SegmentMap*>& maps,
+                     const std::vector<const TriangleBvh*>& bones) {
   TriMesh out = m;
   std::vector<double> w(maps.size());
   for (size_t v = 0; v < m.positions.size(); ++v) {

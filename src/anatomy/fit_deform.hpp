@@ -17,9 +17,9 @@ namespace aiw {
 
 struct FittedPart {
   const TemplatePart* part = nullptr;
-  TriMesh mesh;                  // in the character's bind space (empty when dropped)
+  TriMesh mesh;                       // in the character's bind space (empty when dropped)
   std::vector<std::string> segments;  // the segments that moved it
-  std::string dropped;           // why it was left out ("" = kept)
+  std::string dropped;                // why it was left out ("" = kept)
 };
 
 // One entry per template part, in the template's order. A part whose own segment has no map is

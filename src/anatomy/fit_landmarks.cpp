@@ -103,13 +103,15 @@ Landmarks character_landmarks(const TemplateSkeleton& t, const Skin& skin, const
   from_role(c, L, "head_top", "head_end");
   from_role(c, L, "t12", "spine_t12");
   from_role(c, L, "t1", "spine_t1");
-  if (L.count("hip_r") && L.count("hip_l")) L["hip_mid"] = {0.5 * (L["hip_r"].p + L["hip_l"].p), "midpoint of the hips"};
+  if (L.count("hip_r") && L.count("hip_l"))
+    L["hip_mid"] = {0.5 * (L["hip_r"].p + L["hip_l"].p), "midpoint of the hips"};
   if (!L.count("neck_base") && L.count("head") && L.count("hip_mid")) {
     const double scale = glm::length(L["head"].p - L["hip_mid"].p) / glm::length(t.joint("head") - t.joint("hip_mid"));
     L["neck_base"] = {L["head"].p - h.up * glm::length(t.joint("head") - t.joint("neck_base")) * scale, "derived"};
   }
   if (!L.count("head_top") && L.count("head") && L.count("neck_base") && L.count("hip_mid")) {
-    const double scale = glm::length(L["neck_base"].p - L["hip_mid"].p) / glm::length(t.joint("neck_base") - t.joint("hip_mid"));
+    const double scale =
+        glm::length(L["neck_base"].p - L["hip_mid"].p) / glm::length(t.joint("neck_base") - t.joint("hip_mid"));
     L["head_top"] = {L["head"].p + h.up * glm::length(t.joint("head_top") - t.joint("head")) * scale, "derived"};
   }
   return L;

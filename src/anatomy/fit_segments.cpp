@@ -16,7 +16,8 @@ double median(std::vector<double> v) {
 }
 
 // The template's radii where template point p lies along segment `seg` (its own stations, interpolated).
-std::array<double, kHalfAxes> template_radii_at(const TemplateSkeleton& t, const TemplateSegment& seg, const glm::dvec3& p) {
+std::array<double, kHalfAxes> template_radii_at(const TemplateSkeleton& t, const TemplateSegment& seg,
+                                                const glm::dvec3& p) {
   const SegmentFrame f = template_segment_frame(t, seg);
   const double s = glm::dot(p - f.origin, f.axis) / f.length;
   const auto& st = seg.stations;
@@ -26,7 +27,8 @@ std::array<double, kHalfAxes> template_radii_at(const TemplateSkeleton& t, const
   while (st[i + 1] < s) ++i;
   const double w = (s - st[i]) / (st[i + 1] - st[i]);
   std::array<double, kHalfAxes> r{};
-  for (int h = 0; h < kHalfAxes; ++h) r[size_t(h)] = (1 - w) * seg.radii[i][size_t(h)] + w * seg.radii[i + 1][size_t(h)];
+  for (int h = 0; h < kHalfAxes; ++h)
+    r[size_t(h)] = (1 - w) * seg.radii[i][size_t(h)] + w * seg.radii[i + 1][size_t(h)];
   return r;
 }
 
@@ -42,7 +44,8 @@ struct Builder {
     if (!L.count(from) || !L.count(to) || !t.joints.count(from) || !t.joints.count(to)) return false;
     const bool ref_up = seg.reference == "up";
     m.name = seg.name, m.from = from, m.to = to;
-    m.tf = segment_frame(t.joint(from), t.joint(to), ref_up ? kTemplateUp : kTemplateAnterior, ref_up ? kTemplateAnterior : kTemplateUp);
+    m.tf = segment_frame(t.joint(from), t.joint(to), ref_up ? kTemplateUp : kTemplateAnterior,
+                         ref_up ? kTemplateAnterior : kTemplateUp);
     m.cf = segment_frame(L.at(from).p, L.at(to).p, ref_up ? up : anterior, ref_up ? anterior : up);
     m.along = m.cf.length / m.tf.length;
     return m.cf.length > 0 && m.tf.length > 0;
@@ -62,7 +65,8 @@ struct Builder {
       const auto rt = template_radii_at(t, seg, m.tf.world({st * m.tf.length, 0, 0}));
       const auto rc = station_radii(grid, solid, m.cf, st, 2.5 * max_r * m.along, RayRule::FirstExit);
       std::array<double, kHalfAxes> s{};
-      for (int h = 0; h < kHalfAxes; ++h) s[size_t(h)] = rc[size_t(h)] > 0 && rt[size_t(h)] > 0 ? rc[size_t(h)] / rt[size_t(h)] : 0;
+      for (int h = 0; h < kHalfAxes; ++h)
+        s[size_t(h)] = rc[size_t(h)] > 0 && rt[size_t(h)] > 0 ? rc[size_t(h)] / rt[size_t(h)] : 0;
       raw.push_back(s);
     }
     m.scale = raw;
@@ -103,7 +107,11 @@ const TemplateSegment& seg_of(const TemplateSkeleton& t, const std::string& name
   return *s;
 }
 
-double round3(double v) { return v == 0 ? 0 : std::round(v * 1e6 / std::pow(10.0, std::floor(std::log10(std::abs(v))))) * std::pow(10.0, std::floor(std::log10(std::abs(v)))) / 1e6; }
+double round3(double v) {
+  return v == 0 ? 0
+                : std::round(v * 1e6 / std::pow(10.0, std::floor(std::log10(std::abs(v))))) *
+                      std::pow(10.0, std::floor(std::log10(std::abs(v)))) / 1e6;
+}
 
 }  // namespace
 
@@ -127,13 +135,17 @@ glm::dvec3 SegmentMap::apply(const glm::dvec3& p) const {
 nlohmann::json SegmentMap::to_json() const {
   nlohmann::json sc = nlohmann::json::array();
   for (size_t i = 0; i < t.size(); ++i)
-    sc.push_back({{"t", round3(t[i])}, {"+u", round3(scale[i][0])}, {"-u", round3(scale[i][1])}, {"+v", round3(scale[i][2])},
+    sc.push_back({{"t", round3(t[i])},
+                  {"+u", round3(scale[i][0])},
+                  {"-u", round3(scale[i][1])},
+                  {"+v", round3(scale[i][2])},
                   {"-v", round3(scale[i][3])}});
   return {{"from", from}, {"to", to}, {"mode", mode}, {"along", round3(along)}, {"across", sc}};
 }
 
-SegmentMaps build_segment_maps(const TemplateSkeleton& t, Landmarks& L, const glm::dvec3& up, const glm::dvec3& anterior,
-                               const GridSpec& grid, const std::function<bool(const glm::ivec3&)>& solid) {
+SegmentMaps build_segment_maps(const TemplateSkeleton& t, Landmarks& L, const glm::dvec3& up,
+                               const glm::dvec3& anterior, const GridSpec& grid,
+                               const std::function<bool(const glm::ivec3&)>& solid) {
   const Builder b{t, L, up, anterior, grid, solid};
   SegmentMaps maps;
   SegmentMap torso;

@@ -31,11 +31,11 @@
 namespace aiw {
 
 struct SegmentMap {
-  std::string name, from, to;   // the landmarks it runs between
-  SegmentFrame tf, cf;          // template and character frames
+  std::string name, from, to;  // the landmarks it runs between
+  SegmentFrame tf, cf;         // template and character frames
   double along = 1.0;
-  std::string mode;             // "girth" or "uniform"
-  std::vector<double> t;        // stations, increasing
+  std::string mode;                                  // "girth" or "uniform"
+  std::vector<double> t;                             // stations, increasing
   std::vector<std::array<double, kHalfAxes>> scale;  // per station and half-axis
 
   std::array<double, kHalfAxes> scale_at(double s) const;

@@ -22,7 +22,8 @@ std::vector<uint8_t> allowed_mask(const GridSpec& g, const std::vector<VoxelClas
     for (int64_t i = 0; i < int64_t(ext.size()); ++i) {
       const int c = g.coord(i)[axis];
       uint8_t m = 0;
-      for (int k = std::max(0, c - radius); k <= std::min(n - 1, c + radius) && !m; ++k) m = ext[size_t(i + (k - c) * stride[axis])];
+      for (int k = std::max(0, c - radius); k <= std::min(n - 1, c + radius) && !m; ++k)
+        m = ext[size_t(i + (k - c) * stride[axis])];
       out[size_t(i)] = m;
     }
     ext.swap(out);
@@ -33,7 +34,8 @@ std::vector<uint8_t> allowed_mask(const GridSpec& g, const std::vector<VoxelClas
 
 // Moves vertices with phi < margin up the gradient until they reach it (at most 24 steps each).
 void press(const FitField& f, TriMesh& m, double margin) {
-  const glm::dvec3 lo = f.grid.origin + 0.5 * f.grid.width, hi = f.grid.origin + (glm::dvec3(f.grid.dims) - 0.5) * f.grid.width;
+  const glm::dvec3 lo = f.grid.origin + 0.5 * f.grid.width,
+                   hi = f.grid.origin + (glm::dvec3(f.grid.dims) - 0.5) * f.grid.width;
   for (auto& v : m.positions) {
     glm::dvec3 p = glm::clamp(glm::dvec3(v), lo, hi);
     for (int step = 0; step < 24; ++step) {
@@ -144,9 +146,14 @@ nlohmann::json shrink_to_fit(const FitField& f, std::vector<FittedPart>& parts) 
                   std::to_string(after.voxels) + " voxels are at least one voxel inside)";
       p.mesh = {};
     }
-    rep.push_back({{"part", p.part->name}, {"voxels_before", before.voxels}, {"with_gap_before", before.allowed},
-                   {"voxels", after.voxels}, {"inside_skin", after.inside}, {"with_gap", after.allowed},
-                   {"press_rounds", rounds}, {"kept", p.dropped.empty()}});
+    rep.push_back({{"part", p.part->name},
+                   {"voxels_before", before.voxels},
+                   {"with_gap_before", before.allowed},
+                   {"voxels", after.voxels},
+                   {"inside_skin", after.inside},
+                   {"with_gap", after.allowed},
+                   {"press_rounds", rounds},
+                   {"kept", p.dropped.empty()}});
   }
   return rep;
 }

@@ -38,7 +38,7 @@ struct FitField {
   std::vector<uint8_t> allowed;  // 1: allowed (see above)
   std::vector<float> phi;        // voxel widths, positive in the allowed region
 
-  double sample(const glm::dvec3& p) const;     // trilinear phi at a bind-space point
+  double sample(const glm::dvec3& p) const;  // trilinear phi at a bind-space point
   glm::dvec3 gradient(const glm::dvec3& p) const;
 };
 // `gap`: voxels between the allowed region and the skin's outermost voxels (1: the one-voxel

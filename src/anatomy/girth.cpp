@@ -28,8 +28,8 @@ double ray_radius(const GridSpec& grid, const SolidFn& solid, const glm::dvec3& 
   return last_solid;
 }
 
-std::array<double, kHalfAxes> station_radii(const GridSpec& grid, const SolidFn& solid, const SegmentFrame& f,
-                                            double t, double max_radius, RayRule rule) {
+std::array<double, kHalfAxes> station_radii(const GridSpec& grid, const SolidFn& solid, const SegmentFrame& f, double t,
+                                            double max_radius, RayRule rule) {
   const glm::dvec3 centre = f.origin + f.axis * (t * f.length);
   const glm::dvec3 dirs[kHalfAxes] = {f.u, -f.u, f.v, -f.v};
   const glm::dvec3 sides[kHalfAxes] = {f.v, f.v, f.u, f.u};

@@ -23,7 +23,8 @@ struct TetMesher {
 
   // Samples on the grid's border count as outside, so the surface is always closed.
   bool inside_at(const glm::ivec3& p) const {
-    if (p.x == 0 || p.y == 0 || p.z == 0 || p.x == b.dims.x - 1 || p.y == b.dims.y - 1 || p.z == b.dims.z - 1) return false;
+    if (p.x == 0 || p.y == 0 || p.z == 0 || p.x == b.dims.x - 1 || p.y == b.dims.y - 1 || p.z == b.dims.z - 1)
+      return false;
     return f[b.index(p.x, p.y, p.z)] < iso;
   }
   float value_at(const glm::ivec3& p) const {

@@ -12,8 +12,8 @@
 namespace aiw {
 
 struct ManifestMeshes {
-  Anatomy anatomy;           // bones (with joint names) and muscles, meshes in the skin frame and units
-  glm::dmat4 obj_to_skin{1}; // transform * (units / skin_units): maps an OBJ in the manifest's units into that frame
+  Anatomy anatomy;            // bones (with joint names) and muscles, meshes in the skin frame and units
+  glm::dmat4 obj_to_skin{1};  // transform * (units / skin_units): maps an OBJ in the manifest's units into that frame
   double skin_metres_per_unit = 1.0;
 };
 

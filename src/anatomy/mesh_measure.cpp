@@ -61,9 +61,12 @@ EdgeTopology edge_topology(const TriMesh& mesh) {
   topo.edges = uses.size();
   for (const auto& [key, u] : uses) {
     const uint32_t n = u.forward + u.backward;
-    if (n == 1) ++topo.boundary_edges;
-    else if (n > 2) ++topo.nonmanifold_edges;
-    else if (u.forward != 1) ++topo.misoriented_edges;
+    if (n == 1)
+      ++topo.boundary_edges;
+    else if (n > 2)
+      ++topo.nonmanifold_edges;
+    else if (u.forward != 1)
+      ++topo.misoriented_edges;
   }
   // Components: triangles joined through shared edges.
   UnionFind tri_sets(mesh.triangles.size());

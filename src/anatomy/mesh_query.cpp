@@ -6,7 +6,8 @@
 
 namespace aiw {
 
-glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                     const glm::dvec3& c) {
   const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -34,7 +35,8 @@ TriangleBvh::TriangleBvh(const TriMesh& mesh, const std::vector<bool>& keep) {
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
     if (!keep[i]) continue;
     const glm::uvec3& t = mesh.triangles[i];
-    tris_.push_back({glm::dvec3(mesh.positions[t.x]), glm::dvec3(mesh.positions[t.y]), glm::dvec3(mesh.positions[t.z]), int(i)});
+    tris_.push_back(
+        {glm::dvec3(mesh.positions[t.x]), glm::dvec3(mesh.positions[t.y]), glm::dvec3(mesh.positions[t.z]), int(i)});
   }
   if (tris_.empty()) return;
   nodes_.reserve(2 * tris_.size() / 4 + 2);
@@ -59,9 +61,10 @@ void TriangleBvh::build(int node, int first, int count) {
   const glm::dvec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
   const int mid = first + count / 2;
-  std::nth_element(tris_.begin() + first, tris_.begin() + mid, tris_.begin() + first + count, [axis](const Tri& p, const Tri& q) {
-    return (p.a[axis] + p.b[axis] + p.c[axis]) < (q.a[axis] + q.b[axis] + q.c[axis]);
-  });
+  std::nth_element(tris_.begin() + first, tris_.begin() + mid, tris_.begin() + first + count,
+                   [axis](const Tri& p, const Tri& q) {
+                     return (p.a[axis] + p.b[axis] + p.c[axis]) < (q.a[axis] + q.b[axis] + q.c[axis]);
+                   });
   const int left = int(nodes_.size());
   nodes_.push_back({});
   nodes_.push_back({});
@@ -140,13 +143,15 @@ std::vector<std::pair<uint32_t, uint32_t>> self_intersections(const TriMesh& mes
     if (!used(i)) continue;
     const glm::uvec3& t = mesh.triangles[i];
     for (int k = 0; k < 3; ++k)
-      edge_sum += glm::length(glm::dvec3(mesh.positions[t[k]]) - glm::dvec3(mesh.positions[t[(k + 1) % 3]])), ++edge_count;
+      edge_sum += glm::length(glm::dvec3(mesh.positions[t[k]]) - glm::dvec3(mesh.positions[t[(k + 1) % 3]])),
+          ++edge_count;
   }
   if (edge_count == 0) return out;
   const double cell = std::max(2 * edge_sum / double(edge_count), 1e-12);
   const glm::dvec3 origin = mesh.bbox_min();
   auto key = [](const glm::ivec3& c) {
-    return (uint64_t(uint32_t(c.x) & 0x1FFFFF) << 42) | (uint64_t(uint32_t(c.y) & 0x1FFFFF) << 21) | uint64_t(uint32_t(c.z) & 0x1FFFFF);
+    return (uint64_t(uint32_t(c.x) & 0x1FFFFF) << 42) | (uint64_t(uint32_t(c.y) & 0x1FFFFF) << 21) |
+           uint64_t(uint32_t(c.z) & 0x1FFFFF);
   };
   std::vector<glm::dvec3> lo(nt), hi(nt);
   std::unordered_map<uint64_t, std::vector<uint32_t>> cells;
@@ -155,7 +160,8 @@ std::vector<std::pair<uint32_t, uint32_t>> self_intersections(const TriMesh& mes
     const glm::uvec3& t = mesh.triangles[i];
     const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
     lo[i] = glm::min(a, glm::min(b, c)), hi[i] = glm::max(a, glm::max(b, c));
-    const glm::ivec3 c0 = glm::ivec3(glm::floor((lo[i] - origin) / cell)), c1 = glm::ivec3(glm::floor((hi[i] - origin) / cell));
+    const glm::ivec3 c0 = glm::ivec3(glm::floor((lo[i] - origin) / cell)),
+                     c1 = glm::ivec3(glm::floor((hi[i] - origin) / cell));
     for (int z = c0.z; z <= c1.z; ++z)
       for (int y = c0.y; y <= c1.y; ++y)
         for (int x = c0.x; x <= c1.x; ++x) cells[key({x, y, z})].push_back(uint32_t(i));
@@ -174,8 +180,10 @@ std::vector<std::pair<uint32_t, uint32_t>> self_intersections(const TriMesh& mes
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) shared = shared || ti[a] == tj[b];
         if (shared) continue;
-        const glm::dvec3 A[3] = {glm::dvec3(mesh.positions[ti.x]), glm::dvec3(mesh.positions[ti.y]), glm::dvec3(mesh.positions[ti.z])};
-        const glm::dvec3 B[3] = {glm::dvec3(mesh.positions[tj.x]), glm::dvec3(mesh.positions[tj.y]), glm::dvec3(mesh.positions[tj.z])};
+        const glm::dvec3 A[3] = {glm::dvec3(mesh.positions[ti.x]), glm::dvec3(mesh.positions[ti.y]),
+                                 glm::dvec3(mesh.positions[ti.z])};
+        const glm::dvec3 B[3] = {glm::dvec3(mesh.positions[tj.x]), glm::dvec3(mesh.positions[tj.y]),
+                                 glm::dvec3(mesh.positions[tj.z])};
         if (triangles_intersect(A, B)) out.emplace_back(i, j);
       }
   }

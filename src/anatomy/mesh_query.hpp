@@ -9,7 +9,8 @@
 namespace aiw {
 
 // The point of triangle (a, b, c) nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).
-glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+glm::dvec3 closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                     const glm::dvec3& c);
 
 // Nearest-point queries against a fixed set of triangles (copied in; positions in double).
 class TriangleBvh {
@@ -51,6 +52,7 @@ bool triangles_intersect(const glm::dvec3 t0[3], const glm::dvec3 t1[3]);
 
 // The pairs (i < j) of triangles of `mesh` that intersect and share no vertex. Triangles with
 // consider[i] == false take no part (empty vector: all take part). Uniform-grid broad phase.
-std::vector<std::pair<uint32_t, uint32_t>> self_intersections(const TriMesh& mesh, const std::vector<bool>& consider = {});
+std::vector<std::pair<uint32_t, uint32_t>> self_intersections(const TriMesh& mesh,
+                                                              const std::vector<bool>& consider = {});
 
 }  // namespace aiw

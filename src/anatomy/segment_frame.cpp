@@ -4,7 +4,8 @@
 
 namespace aiw {
 
-SegmentFrame segment_frame(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& ref, const glm::dvec3& fallback) {
+SegmentFrame segment_frame(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& ref,
+                           const glm::dvec3& fallback) {
   SegmentFrame f;
   f.origin = a;
   const glm::dvec3 d = b - a;

@@ -103,7 +103,8 @@ json template_json(const TemplateSkeleton& t) {
   j["description"] =
       "BodyParts3D 4.0 full-body template for `aiw anatomy fit`: millimetres, Z up, the body's right at -X, "
       "anterior at -Y. Written by `aiw_template joints` (tools/template_tool.cpp); see README.md here.";
-  j["credit"] = "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
+  j["credit"] =
+      "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
   for (const auto& [k, v] : t.joints) j["joints"][k] = vec(v);
   for (const auto& [k, v] : t.axes) j["axes"][k] = unit(v);
   for (const auto& [k, v] : t.levels) j["levels"][k] = vec(v);
@@ -111,14 +112,20 @@ json template_json(const TemplateSkeleton& t) {
   for (const auto& s : t.segments) {
     json r = json::array();
     for (const auto& row : s.radii) r.push_back({round2(row[0]), round2(row[1]), round2(row[2]), round2(row[3])});
-    json e = {{"name", s.name}, {"from", s.from}, {"to", s.to}, {"reference", s.reference}, {"stations", s.stations}, {"radii", r}};
+    json e = {{"name", s.name},           {"from", s.from},         {"to", s.to},
+              {"reference", s.reference}, {"stations", s.stations}, {"radii", r}};
     if (!s.family.empty()) e["family"] = s.family;
     j["segments"].push_back(e);
   }
   j["parts"] = json::array();
   for (const auto& p : t.parts) {
-    json e = {{"name", p.name}, {"kind", p.kind == PartKind::Bone ? "bone" : "muscle"}, {"side", std::string(1, p.side)},
-              {"group", p.group}, {"file", p.file}, {"segment", p.segment}, {"blend", p.blend}};
+    json e = {{"name", p.name},
+              {"kind", p.kind == PartKind::Bone ? "bone" : "muscle"},
+              {"side", std::string(1, p.side)},
+              {"group", p.group},
+              {"file", p.file},
+              {"segment", p.segment},
+              {"blend", p.blend}};
     if (!p.level.empty()) e["level"] = p.level;
     j["parts"].push_back(e);
   }
@@ -150,7 +157,8 @@ TemplateSkeleton load_template(const std::string& dir) {
   }
   for (auto& p : t.parts) {
     p.mesh = load_obj((fs::path(dir) / p.file).string());
-    if (!t.segment(p.segment)) fail(ErrorKind::Input, path + ": part '" + p.name + "' names unknown segment '" + p.segment + "'");
+    if (!t.segment(p.segment))
+      fail(ErrorKind::Input, path + ": part '" + p.name + "' names unknown segment '" + p.segment + "'");
   }
   return t;
 }

@@ -32,11 +32,11 @@ namespace aiw {
 constexpr int kHalfAxes = 4;
 
 struct TemplateSegment {
-  std::string name;                // "torso", "upper_arm_r", ...
-  std::string from, to;            // template joints at its two ends
-  std::string reference = "anterior";  // "anterior" or "up": the axis that fixes the twist
-  std::string family;              // whose parts its girth is measured on (empty: its own)
-  std::vector<double> stations;    // t along from -> to where the girth was measured
+  std::string name;                                  // "torso", "upper_arm_r", ...
+  std::string from, to;                              // template joints at its two ends
+  std::string reference = "anterior";                // "anterior" or "up": the axis that fixes the twist
+  std::string family;                                // whose parts its girth is measured on (empty: its own)
+  std::vector<double> stations;                      // t along from -> to where the girth was measured
   std::vector<std::array<double, kHalfAxes>> radii;  // mm, per station and half-axis (soft tissue included)
 };
 

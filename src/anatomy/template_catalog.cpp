@@ -37,8 +37,8 @@ void add_bone(std::vector<CatalogPart>& parts, const std::string& name, char sid
   parts.push_back(std::move(p));
 }
 
-const char* kOrdinals[] = {"first",   "second", "third",  "fourth",   "fifth",   "sixth",
-                           "seventh", "eighth", "ninth",  "tenth",    "eleventh", "twelfth"};
+const char* kOrdinals[] = {"first",   "second", "third", "fourth", "fifth",    "sixth",
+                           "seventh", "eighth", "ninth", "tenth",  "eleventh", "twelfth"};
 
 void add_axial_bones(std::vector<CatalogPart>& parts) {
   add_bone(parts, "Skull", 'M', "head", "skull", "skull_without_mandible");
@@ -89,13 +89,14 @@ void add_limb_bones(std::vector<CatalogPart>& parts) {
 std::string snake_case(const std::string& name) {
   std::string s;
   for (char c : name) {
-    if (std::isalnum(static_cast<unsigned char>(c))) s += char(std::tolower(static_cast<unsigned char>(c)));
-    else if (!s.empty() && s.back() != '_') s += '_';
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      s += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!s.empty() && s.back() != '_')
+      s += '_';
   }
   while (!s.empty() && s.back() == '_') s.pop_back();
   return s;
 }
-
 
 std::string CatalogPart::file() const {
   return std::string(kind == PartKind::Bone ? "bones/" : "muscles/") + snake_case(name) + ".obj";
@@ -110,15 +111,18 @@ const std::vector<MuscleGroup>& muscle_groups() {
       {"biceps_brachii", "biceps brachii", {"biceps_brachii"}},
       {"triceps_brachii", "triceps brachii", {"triceps_brachii"}},
       {"brachialis", "brachialis", {"brachialis", "coracobrachialis"}},
-      {"rotator_cuff", "rotator cuff",
+      {"rotator_cuff",
+       "rotator cuff",
        {"supraspinatus", "infraspinatus_muscle", "teres_minor", "subscapularis", "teres_major"}},
       {"serratus_anterior", "serratus anterior", {"serratus_anterior", "pectoralis_minor"}},
       {"rhomboids", "rhomboids and levator scapulae", {"rhomboid_major", "rhomboid_minor", "levator_scapulae"}},
-      {"forearm_flexors", "forearm flexors",
-       {"flexor_carpi_radialis", "humeral_head_of_{side}_flexor_carpi_ulnaris", "ulnar_head_of_{side}_flexor_carpi_ulnaris",
-        "humeral_head_of_{side}_pronator_teres", "ulnar_head_of_{side}_pronator_teres", "flexor_digitorum_superficialis",
-        "flexor_digitorum_profundus"}},
-      {"forearm_extensors", "forearm extensors",
+      {"forearm_flexors",
+       "forearm flexors",
+       {"flexor_carpi_radialis", "humeral_head_of_{side}_flexor_carpi_ulnaris",
+        "ulnar_head_of_{side}_flexor_carpi_ulnaris", "humeral_head_of_{side}_pronator_teres",
+        "ulnar_head_of_{side}_pronator_teres", "flexor_digitorum_superficialis", "flexor_digitorum_profundus"}},
+      {"forearm_extensors",
+       "forearm extensors",
        {"brachioradialis", "extensor_carpi_radialis_longus", "extensor_carpi_radialis_brevis", "extensor_digitorum",
         "extensor_carpi_ulnaris"}},
       {"sternocleidomastoid", "sternocleidomastoid", {"sternocleidomastoid"}},
@@ -127,19 +131,22 @@ const std::vector<MuscleGroup>& muscle_groups() {
       {"rectus_abdominis", "rectus abdominis", {"rectus_abdominis"}},
       {"external_oblique", "external oblique", {"external_oblique"}},
       {"gluteus_maximus", "gluteus maximus", {"gluteus_maximus"}},
-      {"gluteus_medius", "gluteus medius and minimus",
+      {"gluteus_medius",
+       "gluteus medius and minimus",
        {"gluteus_medius", "gluteus_minimus", "tensor_fasciae_latae", "piriformis"}},
       {"iliopsoas", "iliopsoas", {"iliacus", "psoas_major"}},
       {"quadriceps", "quadriceps", {"rectus_femoris", "vastus_lateralis", "vastus_medialis", "vastus_intermedius"}},
       {"hamstrings", "hamstrings", {"biceps_femoris", "semitendinosus", "semimembranosus"}},
-      {"adductors", "adductors",
+      {"adductors",
+       "adductors",
        {"adductor_longus", "adductor_brevis", "adductor_magnus", "adductor_minimus", "pectineus", "gracilis"}},
       {"sartorius", "sartorius", {"sartorius"}},
       {"gastrocnemius", "gastrocnemius", {"gastrocnemius"}},
       {"soleus", "soleus", {"soleus"}},
       {"anterior_leg", "anterior leg muscles", {"tibialis_anterior", "extensor_digitorum_longus"}},
       {"fibularis", "fibularis", {"fibularis_longus", "fibularis_brevis"}},
-      {"deep_posterior_leg", "deep posterior leg muscles",
+      {"deep_posterior_leg",
+       "deep posterior leg muscles",
        {"tibialis_posterior", "flexor_digitorum_longus", "flexor_hallucis_longus"}},
   };
   return groups;

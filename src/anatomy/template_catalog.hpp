@@ -22,17 +22,17 @@ namespace aiw {
 enum class PartKind { Bone, Muscle };
 
 struct CatalogSource {
-  std::string file;          // path in the BodyParts3D full-body folder, e.g. "bones/FMA23130_Right_humerus.obj"
-  std::string groups_with;   // keep only OBJ groups ("g" lines) whose name contains this (empty: all)
+  std::string file;            // path in the BodyParts3D full-body folder, e.g. "bones/FMA23130_Right_humerus.obj"
+  std::string groups_with;     // keep only OBJ groups ("g" lines) whose name contains this (empty: all)
   std::string groups_without;  // drop OBJ groups whose name contains this (empty: none)
 };
 
 struct CatalogPart {
-  std::string name;    // "Right humerus", "Right quadriceps", "Sternum"
+  std::string name;  // "Right humerus", "Right quadriceps", "Sternum"
   PartKind kind = PartKind::Bone;
-  char side = 'M';     // 'R', 'L' or 'M' (midline)
-  std::string group;   // bone or muscle group, see above
-  std::string level;   // spine level of axial bones, "" for the rest
+  char side = 'M';    // 'R', 'L' or 'M' (midline)
+  std::string group;  // bone or muscle group, see above
+  std::string level;  // spine level of axial bones, "" for the rest
   std::vector<CatalogSource> sources;
   // The file the part is shipped as, relative to the template folder: bones/<snake_name>.obj or
   // muscles/<snake_name>.obj.
@@ -45,9 +45,9 @@ const std::vector<CatalogPart>& template_catalog();
 
 // The muscle groups of one side, in catalog order, with the BodyParts3D muscles each is made of.
 struct MuscleGroup {
-  std::string group;                   // "quadriceps"
-  std::string title;                   // "Quadriceps" (the part is "Right quadriceps")
-  std::vector<std::string> muscles;    // BodyParts3D file stems without the side, e.g. "rectus_femoris"
+  std::string group;                 // "quadriceps"
+  std::string title;                 // "Quadriceps" (the part is "Right quadriceps")
+  std::vector<std::string> muscles;  // BodyParts3D file stems without the side, e.g. "rectus_femoris"
 };
 const std::vector<MuscleGroup>& muscle_groups();
 

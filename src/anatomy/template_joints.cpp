@@ -33,7 +33,9 @@ glm::dvec3 centroid(const Points& p) {
   return c / double(std::max<size_t>(1, p.size()));
 }
 
-glm::dvec3 extreme_point(const TriMesh& m, const glm::dvec3& direction) { return extreme_points(points_of(m), direction, 0.0)[0]; }
+glm::dvec3 extreme_point(const TriMesh& m, const glm::dvec3& direction) {
+  return extreme_points(points_of(m), direction, 0.0)[0];
+}
 
 glm::dvec3 on_midline(glm::dvec3 p) {
   p.x = 0;
@@ -80,7 +82,8 @@ void side_joints(const Rules& R, char side, TemplateSkeleton& t) {
   Points medial_half;
   for (const auto& p : points_of(tibia))
     if (glm::dot(p, medial) >= tibia_mid) medial_half.push_back(p);
-  const glm::dvec3 mm = extreme_points(medial_half, -kTemplateUp, 0.0)[0], lm = extreme_point(R.mesh(S + "fibula"), -kTemplateUp);
+  const glm::dvec3 mm = extreme_points(medial_half, -kTemplateUp, 0.0)[0],
+                   lm = extreme_point(R.mesh(S + "fibula"), -kTemplateUp);
   t.joints["ankle" + s] = 0.5 * (mm + lm);
   t.axes["ankle" + s] = glm::normalize(mm - lm);
   t.joints["toe" + s] = centroid(extreme_points(points_of(R.mesh(S + "foot")), kTemplateAnterior, 0.04));
@@ -92,7 +95,8 @@ void side_joints(const Rules& R, char side, TemplateSkeleton& t) {
   const auto [el, em] = epicondyles(R.mesh(S + "humerus"), medial, 0.05);
   t.joints["elbow" + s] = 0.5 * (el + em);
   t.axes["elbow" + s] = glm::normalize(em - el);
-  const glm::dvec3 rs = extreme_point(R.mesh(S + "radius"), -kTemplateUp), us = extreme_point(R.mesh(S + "ulna"), -kTemplateUp);
+  const glm::dvec3 rs = extreme_point(R.mesh(S + "radius"), -kTemplateUp),
+                   us = extreme_point(R.mesh(S + "ulna"), -kTemplateUp);
   t.joints["wrist" + s] = 0.5 * (rs + us);
   t.axes["wrist" + s] = glm::normalize(us - rs);
   t.joints["hand_tip" + s] = extreme_point(R.mesh(S + "fingers"), -kTemplateUp);
@@ -169,8 +173,9 @@ void muscle_segments(TemplateSkeleton& t, double touch_mm) {
       }
       if (nearest >= 0) ++nearest_votes[bones[size_t(nearest)]->segment];
     }
-    m.segment = std::max_element(nearest_votes.begin(), nearest_votes.end(),
-                                 [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+    m.segment = std::max_element(nearest_votes.begin(), nearest_votes.end(), [](const auto& a, const auto& b) {
+                  return a.second < b.second;
+                })->first;
     for (const auto& [segment, votes] : nearest_votes)
       if (20 * votes >= m.mesh.positions.size()) touched.insert(segment);
     m.blend.clear();

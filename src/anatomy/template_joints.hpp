@@ -37,6 +37,7 @@ glm::dvec3 centroid_of_extreme_points(const TriMesh& mesh, const glm::dvec3& dir
 
 // Reads every part of the catalog from `dir` and computes the skeleton, segments, girths and blend
 // lists. `log` gets one line per step.
-TemplateSkeleton compute_template_skeleton(const std::string& dir, const std::function<void(const std::string&)>& log = {});
+TemplateSkeleton compute_template_skeleton(const std::string& dir,
+                                           const std::function<void(const std::string&)>& log = {});
 
 }  // namespace aiw

@@ -125,8 +125,7 @@ std::vector<float> signed_distance(const VoxelBlock& block, const std::vector<ui
   std::vector<uint8_t> empty(solid.size());
   for (size_t i = 0; i < solid.size(); ++i) empty[i] = !solid[i];
   const std::vector<float> in = squared_distance_transform(block, empty, threads);
-  for (size_t i = 0; i < out.size(); ++i)
-    out[i] = solid[i] ? -(std::sqrt(in[i]) - 0.5f) : std::sqrt(out[i]) - 0.5f;
+  for (size_t i = 0; i < out.size(); ++i) out[i] = solid[i] ? -(std::sqrt(in[i]) - 0.5f) : std::sqrt(out[i]) - 0.5f;
   return out;
 }
 
@@ -135,7 +134,8 @@ void gaussian_blur(const VoxelBlock& b, std::vector<float>& field, double sigma,
   const int radius = std::max(1, int(std::ceil(3 * sigma)));
   std::vector<float> kernel(size_t(2 * radius + 1));
   double sum = 0;
-  for (int i = -radius; i <= radius; ++i) sum += kernel[size_t(i + radius)] = float(std::exp(-0.5 * i * i / (sigma * sigma)));
+  for (int i = -radius; i <= radius; ++i)
+    sum += kernel[size_t(i + radius)] = float(std::exp(-0.5 * i * i / (sigma * sigma)));
   for (auto& k : kernel) k = float(k / sum);
   for (int axis = 0; axis < 3; ++axis) {
     const int n = b.dims[axis];
@@ -154,7 +154,8 @@ void gaussian_blur(const VoxelBlock& b, std::vector<float>& field, double sigma,
           for (int q = 0; q < n; ++q) in[size_t(q)] = field[base + size_t(q) * stride];
           for (int q = 0; q < n; ++q) {
             float acc = 0;
-            for (int k = -radius; k <= radius; ++k) acc += kernel[size_t(k + radius)] * in[size_t(std::clamp(q + k, 0, n - 1))];
+            for (int k = -radius; k <= radius; ++k)
+              acc += kernel[size_t(k + radius)] * in[size_t(std::clamp(q + k, 0, n - 1))];
             field[base + size_t(q) * stride] = acc;
           }
         },

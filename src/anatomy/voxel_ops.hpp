@@ -11,18 +11,22 @@ namespace aiw {
 struct VoxelBlock {
   glm::ivec3 dims{0};
   size_t count() const { return size_t(dims.x) * size_t(dims.y) * size_t(dims.z); }
-  size_t index(int x, int y, int z) const { return size_t(x) + size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z)); }
+  size_t index(int x, int y, int z) const {
+    return size_t(x) + size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z));
+  }
 };
 
 // Squared Euclidean distance, in voxel widths squared, from every voxel centre to the nearest voxel
 // centre with mask != 0 (0 on the mask; a huge value, 1e20, when the mask is empty). Exact: the
 // separable lower-envelope algorithm of Felzenszwalb and Huttenlocher (2012).
-std::vector<float> squared_distance_transform(const VoxelBlock& block, const std::vector<uint8_t>& mask, int threads = 0);
+std::vector<float> squared_distance_transform(const VoxelBlock& block, const std::vector<uint8_t>& mask,
+                                              int threads = 0);
 
 // Voxels within `radius` voxel widths of the mask (Euclidean ball), and the morphological closing
 // (dilate by `radius`, then erode by `radius`): fills gaps and dents narrower than about 2·radius.
 std::vector<uint8_t> dilate(const VoxelBlock& block, const std::vector<uint8_t>& mask, double radius, int threads = 0);
-std::vector<uint8_t> close_mask(const VoxelBlock& block, const std::vector<uint8_t>& mask, double radius, int threads = 0);
+std::vector<uint8_t> close_mask(const VoxelBlock& block, const std::vector<uint8_t>& mask, double radius,
+                                int threads = 0);
 
 // Fills every empty region that cannot be reached from the block's border through empty voxels
 // (6-connected): enclosed cavities become solid. Returns the number of voxels filled.

@@ -1,8 +1,8 @@
 #include "anatomy/wrap.hpp"
 
 #include <chrono>
-#include <mutex>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include "anatomy/decimate.hpp"
@@ -37,7 +37,8 @@ SolidGrid solid_of_meshes(const std::vector<TriMesh>& meshes, double voxel, doub
     lo = glm::min(lo, m.bbox_min()), hi = glm::max(hi, m.bbox_max());
     triangles += m.triangles.size();
   }
-  if (triangles == 0) fail(ErrorKind::Input, "wrap: the input meshes have no triangles; give at least one non-empty mesh");
+  if (triangles == 0)
+    fail(ErrorKind::Input, "wrap: the input meshes have no triangles; give at least one non-empty mesh");
   SolidGrid s;
   s.grid.width = voxel;
   s.grid.origin = lo - glm::dvec3(pad);
@@ -57,8 +58,10 @@ SolidGrid solid_of_meshes(const std::vector<TriMesh>& meshes, double voxel, doub
   std::mutex merge;
   parallel_for(order.size(), threads, [&](size_t k) {
     const TriMesh& m = meshes[order[k]];
-    const glm::ivec3 first = glm::max(glm::ivec3(glm::floor((m.bbox_min() - s.grid.origin) / voxel)) - 2, glm::ivec3(0));
-    const glm::ivec3 last = glm::min(glm::ivec3(glm::floor((m.bbox_max() - s.grid.origin) / voxel)) + 2, s.grid.dims - 1);
+    const glm::ivec3 first =
+        glm::max(glm::ivec3(glm::floor((m.bbox_min() - s.grid.origin) / voxel)) - 2, glm::ivec3(0));
+    const glm::ivec3 last =
+        glm::min(glm::ivec3(glm::floor((m.bbox_max() - s.grid.origin) / voxel)) + 2, s.grid.dims - 1);
     GridSpec sub;
     sub.width = voxel;
     sub.origin = s.grid.origin + glm::dvec3(first) * voxel;
@@ -111,7 +114,8 @@ TriMesh surface_of_solid(const SolidGrid& s, double offset, double smoothing, do
     while (!stack.empty()) {
       const size_t i = stack.back();
       stack.pop_back();
-      const int x = int(i % size_t(d.x)), y = int(i / size_t(d.x) % size_t(d.y)), z = int(i / (size_t(d.x) * size_t(d.y)));
+      const int x = int(i % size_t(d.x)), y = int(i / size_t(d.x) % size_t(d.y)),
+                z = int(i / (size_t(d.x) * size_t(d.y)));
       for (const auto& st : kSteps)
         for (int sign : {1, -1}) {
           const int nx = x + sign * st[0], ny = y + sign * st[1], nz = z + sign * st[2];
@@ -128,22 +132,43 @@ TriMesh surface_of_solid(const SolidGrid& s, double offset, double smoothing, do
   return mesh;
 }
 
-WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& opt,
-                       const std::function<void(const std::string&)>& log) {
-  auto say = [&](const std::string& line) {
-    if (log) log(line);
-  };
+namespace {
+
+// Fails with an input error naming the option when a wrap option is out of its range.
+void check_wrap_options(const WrapOptions& opt) {
   if (!(opt.offset >= 0) || !(opt.close_radius >= 0) || !(opt.smoothing >= 0))
     fail(ErrorKind::Input, "wrap: offset, closing radius and smoothing must be numbers >= 0");
   if (opt.resolution < 16 || opt.resolution > kMaxResolution)
     fail(ErrorKind::Input, "wrap: resolution " + std::to_string(opt.resolution) + " is outside [16, " +
                                std::to_string(kMaxResolution) + "]");
+}
+
+// The report's "output" object: size, topology, volume and area of the wrapped skin.
+nlohmann::json output_report(const TriMesh& mesh, const EdgeTopology& topo) {
+  return {{"vertices", mesh.positions.size()},
+          {"triangles", mesh.triangles.size()},
+          {"components", topo.components},
+          {"closed_manifold", topo.closed_manifold()},
+          {"degenerate_triangles", topo.degenerate_triangles},
+          {"volume", signed_volume(mesh)},
+          {"area", surface_area(mesh)}};
+}
+
+}  // namespace
+
+WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& opt,
+                       const std::function<void(const std::string&)>& log) {
+  auto say = [&](const std::string& line) {
+    if (log) log(line);
+  };
+  check_wrap_options(opt);
   WrapResult result;
   nlohmann::json& rep = result.report;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   size_t input_triangles = 0;
   for (const auto& m : meshes)
-    if (!m.triangles.empty()) lo = glm::min(lo, m.bbox_min()), hi = glm::max(hi, m.bbox_max()), input_triangles += m.triangles.size();
+    if (!m.triangles.empty())
+      lo = glm::min(lo, m.bbox_min()), hi = glm::max(hi, m.bbox_max()), input_triangles += m.triangles.size();
   if (input_triangles == 0) fail(ErrorKind::Input, "wrap: the input meshes have no triangles");
   const glm::dvec3 ext = hi - lo;
   const double longest = std::max({ext.x, ext.y, ext.z});
@@ -155,9 +180,12 @@ WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& op
   SolidGrid s = solid_of_meshes(meshes, h, pad, opt.threads);
   size_t occupied = 0;
   for (uint8_t v : s.solid) occupied += v;
-  rep["input"] = {{"meshes", meshes.size()}, {"triangles", input_triangles},
-                  {"bbox_min", {lo.x, lo.y, lo.z}}, {"bbox_max", {hi.x, hi.y, hi.z}}};
-  rep["grid"] = {{"dims", {s.grid.dims.x, s.grid.dims.y, s.grid.dims.z}}, {"voxel_width", h}, {"resolution", opt.resolution}};
+  rep["input"] = {{"meshes", meshes.size()},
+                  {"triangles", input_triangles},
+                  {"bbox_min", {lo.x, lo.y, lo.z}},
+                  {"bbox_max", {hi.x, hi.y, hi.z}}};
+  rep["grid"] = {
+      {"dims", {s.grid.dims.x, s.grid.dims.y, s.grid.dims.z}}, {"voxel_width", h}, {"resolution", opt.resolution}};
   rep["voxels_occupied"] = occupied;
   say("voxelized " + std::to_string(meshes.size()) + " meshes on " + std::to_string(s.grid.dims.x) + "x" +
       std::to_string(s.grid.dims.y) + "x" + std::to_string(s.grid.dims.z) + " voxels of " + fmt(h) + " (" +
@@ -200,10 +228,7 @@ WrapResult wrap_meshes(const std::vector<TriMesh>& meshes, const WrapOptions& op
   rep["close_radius"] = opt.close_radius;
   rep["sampling_step"] = step;
   rep["taubin_iterations"] = opt.taubin_iterations;
-  rep["output"] = {{"vertices", mesh.positions.size()}, {"triangles", mesh.triangles.size()},
-                   {"components", topo.components}, {"closed_manifold", topo.closed_manifold()},
-                   {"degenerate_triangles", topo.degenerate_triangles},
-                   {"volume", signed_volume(mesh)}, {"area", surface_area(mesh)}};
+  rep["output"] = output_report(mesh, topo);
   result.mesh = std::move(mesh);
   return result;
 }

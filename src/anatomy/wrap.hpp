@@ -26,14 +26,14 @@
 namespace aiw {
 
 struct WrapOptions {
-  double offset = 4.0;          // distance of the skin outside the closed union
-  double close_radius = 6.0;    // closing radius; 0: none
-  int resolution = 384;         // fine voxels along the longest axis of the union's bounding box
-  double smoothing = 0.0;       // Gaussian σ of the field; 0: automatic, max(one fine voxel, offset / 2)
-  int target_triangles = 20000; // decimate to about this many triangles; 0: keep the dense surface
+  double offset = 4.0;           // distance of the skin outside the closed union
+  double close_radius = 6.0;     // closing radius; 0: none
+  int resolution = 384;          // fine voxels along the longest axis of the union's bounding box
+  double smoothing = 0.0;        // Gaussian σ of the field; 0: automatic, max(one fine voxel, offset / 2)
+  int target_triangles = 20000;  // decimate to about this many triangles; 0: keep the dense surface
   int taubin_iterations = 10;
   bool fill_cavities = true;
-  int threads = 0;              // 0: one per hardware thread
+  int threads = 0;  // 0: one per hardware thread
 };
 
 // A solid (occupancy) on a cubic grid, as built by solid_of_meshes.

@@ -10,11 +10,11 @@
 #include "anatomy/fit.hpp"
 #include "anatomy/fit_character.hpp"
 #include "app/commands.hpp"
-#include "vk/vk_context.hpp"
 #include "core/atomic_file.hpp"
-#include "render/anatomy_sheet.hpp"
 #include "core/error.hpp"
+#include "render/anatomy_sheet.hpp"
 #include "rig/humanoid.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 
@@ -27,9 +27,11 @@ static std::string rig_help() {
 void add_anatomy_command(CLI::App& app, AnatomyCommand& cmd) {
   CLI::App* a = app.add_subcommand("anatomy", "fit the full-body anatomy template into a humanoid character");
   a->require_subcommand(1);
-  CLI::App* f = a->add_subcommand("fit", "write an anatomy manifest with its meshes for a character (what --anatomy reads)");
+  CLI::App* f =
+      a->add_subcommand("fit", "write an anatomy manifest with its meshes for a character (what --anatomy reads)");
   f->add_option("input", cmd.input, "the rigged character (.glb or .gltf)")->required()->check(CLI::ExistingFile);
-  f->add_option("-o,--output", cmd.output, "folder to write anatomy.json, bones/, muscles/ and fit_report.json into")->required();
+  f->add_option("-o,--output", cmd.output, "folder to write anatomy.json, bones/, muscles/ and fit_report.json into")
+      ->required();
   f->add_option("--rig", cmd.rig.rig, rig_help())->default_val("auto");
   f->add_option("--map", cmd.rig.map_file, "JSON joint map {\"aiw_joint_map\": 1, \"joints\": {role: joint}}")
       ->check(CLI::ExistingFile);
@@ -38,7 +40,8 @@ void add_anatomy_command(CLI::App& app, AnatomyCommand& cmd) {
       ->check(CLI::Range(16, 2048));
   f->add_option("--template", cmd.template_dir, "the anatomy template folder (default: the one shipped with aiw)")
       ->check(CLI::ExistingDirectory);
-  f->add_flag("--sheet", cmd.sheet, "also render DIR/fit_sheet.png: the fitted bones and muscles in the translucent skin");
+  f->add_flag("--sheet", cmd.sheet,
+              "also render DIR/fit_sheet.png: the fitted bones and muscles in the translucent skin");
   f->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
   cmd.fit = f;
   CLI::App* m = a->add_subcommand("match", "say which joint of the character is which, and where its front is");
@@ -47,23 +50,32 @@ void add_anatomy_command(CLI::App& app, AnatomyCommand& cmd) {
   m->add_option("--map", cmd.rig.map_file, "JSON joint map {\"aiw_joint_map\": 1, \"joints\": {role: joint}}")
       ->check(CLI::ExistingFile);
   cmd.match = m;
-  CLI::App* r = a->add_subcommand("raise-arm", "write a pose file that raises the arm(s) to 150 degrees, as the shoulder example");
+  CLI::App* r = a->add_subcommand("raise-arm",
+                                  "write a pose file that raises the arm(s) to 150 degrees, as the shoulder example");
   r->add_option("input", cmd.input, "the rigged character (.glb or .gltf)")->required()->check(CLI::ExistingFile);
   r->add_option("-o,--output", cmd.output, "the pose file to write (.json; for aiw preview --pose)")->required();
-  r->add_option("--side", cmd.raise.side, "right, left or both")->default_val("right")->check(CLI::IsMember({"right", "left", "both"}));
+  r->add_option("--side", cmd.raise.side, "right, left or both")
+      ->default_val("right")
+      ->check(CLI::IsMember({"right", "left", "both"}));
   r->add_option("--elevation", cmd.raise.elevation_deg, "final elevation of the upper arm, degrees (0: hanging)")
       ->default_val(150)
       ->check(CLI::Range(0.0, 180.0));
   r->add_option("--rig", cmd.rig.rig, rig_help())->default_val("auto");
   r->add_option("--map", cmd.rig.map_file, "JSON joint map")->check(CLI::ExistingFile);
   cmd.raise_arm = r;
-  CLI::App* ms = a->add_subcommand("measure", "the shoulder example's measures with the arm raised, for binds of one character");
-  ms->add_option("binds", cmd.binds, "bound characters (.glb/.gltf) of one skeleton, e.g. a GVB and an AIW bind")->required()->check(CLI::ExistingFile);
-  ms->add_option("--anatomy", cmd.anatomy_manifest, "the fitted anatomy (anatomy.json of aiw anatomy fit): its thorax bones pick the chest skin")
+  CLI::App* ms =
+      a->add_subcommand("measure", "the shoulder example's measures with the arm raised, for binds of one character");
+  ms->add_option("binds", cmd.binds, "bound characters (.glb/.gltf) of one skeleton, e.g. a GVB and an AIW bind")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ms->add_option("--anatomy", cmd.anatomy_manifest,
+                 "the fitted anatomy (anatomy.json of aiw anatomy fit): its thorax bones pick the chest skin")
       ->required()
       ->check(CLI::ExistingFile);
   ms->add_option("--labels", cmd.labels, "one label per bind, comma-separated")->delimiter(',');
-  ms->add_option("--side", cmd.raise.side, "right, left or both")->default_val("right")->check(CLI::IsMember({"right", "left", "both"}));
+  ms->add_option("--side", cmd.raise.side, "right, left or both")
+      ->default_val("right")
+      ->check(CLI::IsMember({"right", "left", "both"}));
   ms->add_option("--json", cmd.json, "also write the figures as JSON");
   ms->add_option("--rig", cmd.rig.rig, rig_help())->default_val("auto");
   ms->add_option("--map", cmd.rig.map_file, "JSON joint map")->check(CLI::ExistingFile);
@@ -98,15 +110,17 @@ static int run_measure(const AnatomyCommand& cmd) {
     const Anatomy anatomy = load_anatomy(cmd.anatomy_manifest, doc);
     const ArmRaise r = plan_arm_raise(doc, h, c.skin, c.pose.position, cmd.raise);
     const ArmRaiseMeasures m = measure_arm_raise(doc, anatomy, h, r, c.skin);
-    const std::string label = i < cmd.labels.size() ? cmd.labels[i] : std::filesystem::path(cmd.binds[i]).stem().string();
+    const std::string label =
+        i < cmd.labels.size() ? cmd.labels[i] : std::filesystem::path(cmd.binds[i]).stem().string();
     std::printf("%-14s %11.2f%% %10.3f %13.2f%%\n", label.c_str(), 100 * m.thorax_drag_rms / m.height, m.volume_ratio,
                 100 * m.cap_distance_change / m.height);
     nlohmann::json j = m.to_json();
     j["label"] = label;
     all.push_back(j);
   }
-  std::printf("(chest drag: RMS displacement of the chest skin; shoulder top: mean change of its distance to the GH "
-              "joint; both in %% of the character's height)\n");
+  std::printf(
+      "(chest drag: RMS displacement of the chest skin; shoulder top: mean change of its distance to the GH "
+      "joint; both in %% of the character's height)\n");
   if (!cmd.json.empty()) write_file_atomically(cmd.json, all.dump(2) + "\n");
   return 0;
 }
@@ -160,7 +174,8 @@ static int run_fit(const AnatomyCommand& cmd) {
   }
   for (const auto& w : fit.warnings) progress.note("warning: " + w);
   progress.note("anatomy fit: " + fit.summary);
-  progress.note("wrote " + (std::filesystem::path(cmd.output) / "anatomy.json").string() + " (report: fit_report.json)");
+  progress.note("wrote " + (std::filesystem::path(cmd.output) / "anatomy.json").string() +
+                " (report: fit_report.json)");
   return 0;
 }
 

@@ -20,11 +20,16 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
   b->add_option("--anatomy", cmd.anatomy,
                 "anatomy manifest (JSON): bone and muscle meshes and pass penalties (AIW); 'auto' fits the full-body "
                 "template into a humanoid first (docs/anatomy-fit.md)")
-      ->check(CLI::Validator([](std::string& v) { return v == "auto" ? std::string() : CLI::ExistingFile(v); }, "FILE|auto"));
-  b->add_option("--rig", cmd.rig.rig, "with --anatomy auto: joint names, auto|hierarchy|mixamo|unreal|unity|vrm|rigify|quaternius|anatomical|generic")
+      ->check(CLI::Validator([](std::string& v) { return v == "auto" ? std::string() : CLI::ExistingFile(v); },
+                             "FILE|auto"));
+  b->add_option(
+       "--rig", cmd.rig.rig,
+       "with --anatomy auto: joint names, auto|hierarchy|mixamo|unreal|unity|vrm|rigify|quaternius|anatomical|generic")
       ->default_val("auto");
-  b->add_option("--map", cmd.rig.map_file, "with --anatomy auto: JSON joint map (docs/anatomy-fit.md)")->check(CLI::ExistingFile);
-  b->add_option("--fit-dir", cmd.fit_dir, "with --anatomy auto: also write the fitted anatomy (anatomy.json, meshes, report) here");
+  b->add_option("--map", cmd.rig.map_file, "with --anatomy auto: JSON joint map (docs/anatomy-fit.md)")
+      ->check(CLI::ExistingFile);
+  b->add_option("--fit-dir", cmd.fit_dir,
+                "with --anatomy auto: also write the fitted anatomy (anatomy.json, meshes, report) here");
   b->add_option("--resolution", cmd.options.resolution, "voxels along the longest axis of the skin")
       ->default_val(256)
       ->check(CLI::Range(8, 2048));
@@ -61,7 +66,8 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->default_val(cmd.options.joints.rules.chain_power)
       ->check(CLI::Range(1.0, 64.0));
   b->add_option("--device", cmd.device,
-                "where the heavy stages run: auto (the faster path: a GPU when there is one; with only a CPU Vulkan device such as "
+                "where the heavy stages run: auto (the faster path: a GPU when there is one; with only a CPU Vulkan "
+                "device such as "
                 "lavapipe, the CPU reference below the measured crossover grid size), gpu, or cpu (the reference)")
       ->default_val("auto")
       ->check(CLI::IsMember({"auto", "gpu", "cpu"}));
@@ -129,7 +135,8 @@ int run_bind(const BindCommand& cmd) {
   const std::unique_ptr<VulkanContext> gpu = open_device(cmd, progress);
   const BindJobResult job = run_bind_job(in, opt, gpu.get(), progress);
   if (job.error) {
-    std::fprintf(stderr, "aiw: %s%s\n", job.error->unexpected ? "internal error: " : "error: ", job.error->message.c_str());
+    std::fprintf(stderr, "aiw: %s%s\n",
+                 job.error->unexpected ? "internal error: " : "error: ", job.error->message.c_str());
     return job.error->exit_code();
   }
   if (glb)

@@ -12,12 +12,12 @@ namespace aiw {
 
 struct BindCommand {
   std::string input, output, anatomy, report, preview;
-  RigOptions rig;        // --anatomy auto: joint names (--rig) and --map
-  std::string fit_dir;   // --anatomy auto: keep the fitted anatomy here (default: a temporary folder)
+  RigOptions rig;       // --anatomy auto: joint names (--rig) and --map
+  std::string fit_dir;  // --anatomy auto: keep the fitted anatomy here (default: a temporary folder)
   BindOptions options;
   std::vector<std::string> include_joints, exclude_joints;
   std::vector<std::string> disable_rules;  // rig rules to turn off (rig/rig_rules.hpp)
-  std::string device = "auto";  // auto | gpu | cpu
+  std::string device = "auto";             // auto | gpu | cpu
   bool verify = false;
   bool quiet = false;
 };
@@ -47,8 +47,8 @@ int run_wrap(const WrapCommand& cmd);
 struct PreviewCommand {
   std::string input, output, view = "front", animation, pose, color, bone, size = "240x320", title;
   std::string anatomy;  // --anatomy: draw this anatomy inside the skin instead (app/preview_anatomy.cpp)
-  double time = -1.0;  // < 0: not given
-  int frames = 0;      // 0: not given
+  double time = -1.0;   // < 0: not given
+  int frames = 0;       // 0: not given
   int supersample = 2;
 };
 void add_preview_command(CLI::App& app, PreviewCommand& cmd);
@@ -63,7 +63,7 @@ struct AnatomyCommand {
   std::string anatomy_manifest, json;      // measure
   int resolution = 256;
   bool sheet = false, quiet = false;
-  CLI::App* fit = nullptr;    // the subcommands, to tell which one ran
+  CLI::App* fit = nullptr;  // the subcommands, to tell which one ran
   CLI::App* match = nullptr;
   CLI::App* raise_arm = nullptr;
   CLI::App* measure = nullptr;

@@ -5,8 +5,8 @@
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "pipeline/compare.hpp"
-#include "rig/posing.hpp"
 #include "render/preview.hpp"
+#include "rig/posing.hpp"
 
 namespace aiw {
 
@@ -44,7 +44,8 @@ int run_compare(const CompareCommand& cmd) {
   std::printf("dominant joint      %.1f%% of vertices agree\n", 100.0 * r.dominant_agreement);
   std::printf("error by joint      ");
   for (size_t i = 0; i < r.by_reference_joint.size() && i < 5; ++i)
-    std::printf("%s%s %.0f%%", i ? ", " : "", r.by_reference_joint[i].name.c_str(), 100.0 * r.by_reference_joint[i].error_share);
+    std::printf("%s%s %.0f%%", i ? ", " : "", r.by_reference_joint[i].name.c_str(),
+                100.0 * r.by_reference_joint[i].error_share);
   std::printf(" (share of the squared error, by the reference's dominant joint)\n");
   if (!cmd.json.empty()) {
     nlohmann::json j = r.to_json();

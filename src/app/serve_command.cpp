@@ -11,13 +11,13 @@
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "vk/vk_context.hpp"
 #include "pipeline/bind_job.hpp"
 #include "service/auth.hpp"
 #include "service/http_api.hpp"
 #include "service/local_backend.hpp"
 #include "service/redis_backend.hpp"
 #include "service/static_files.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 
@@ -29,13 +29,16 @@ void add_worker_options(CLI::App* c, ServeCommand& cmd) {
   c->add_option("--max-resolution", cmd.max_resolution, "largest --resolution a job may ask for")
       ->default_val(1024)
       ->check(CLI::Range(8, 2048));
-  c->add_option("--job-timeout", cmd.job_timeout, "seconds a bind may run before it is stopped and failed (0: no limit)")
+  c->add_option("--job-timeout", cmd.job_timeout,
+                "seconds a bind may run before it is stopped and failed (0: no limit)")
       ->default_val(600)
       ->check(CLI::Range(0.0, 1e7));
   c->add_option("--result-ttl", cmd.result_ttl, "seconds a finished job and its files are kept")
       ->default_val(86400)
       ->check(CLI::Range(1.0, 1e9));
-  c->add_option("--threads", cmd.threads, "CPU threads per bind (0: all cores)")->default_val(0)->check(CLI::Range(0, 1024));
+  c->add_option("--threads", cmd.threads, "CPU threads per bind (0: all cores)")
+      ->default_val(0)
+      ->check(CLI::Range(0, 1024));
   c->add_option("--visibility-timeout", cmd.visibility_timeout,
                 "Redis mode: seconds without a heartbeat before another worker takes a job over")
       ->default_val(60)
@@ -43,7 +46,8 @@ void add_worker_options(CLI::App* c, ServeCommand& cmd) {
   c->add_option("--max-upload-mib", cmd.max_upload_mib, "largest upload (glTF plus anatomy), MiB")
       ->default_val(256)
       ->check(CLI::Range(1, 4095));
-  c->add_option("--max-result-mib", cmd.max_result_mib, "Redis mode: largest result (glb plus preview) kept in Redis, MiB")
+  c->add_option("--max-result-mib", cmd.max_result_mib,
+                "Redis mode: largest result (glb plus preview) kept in Redis, MiB")
       ->default_val(512)
       ->check(CLI::Range(1, 4095));
   c->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
@@ -51,10 +55,12 @@ void add_worker_options(CLI::App* c, ServeCommand& cmd) {
 
 void add_serve_command(CLI::App& app, ServeCommand& cmd) {
   CLI::App* c = app.add_subcommand("serve", "run the skinning-weight service (HTTP API, job queue, workers)");
-  c->add_option("--listen", cmd.listen, "HOST:PORT to listen on (port 0: any free port)")->default_val("127.0.0.1:8080");
+  c->add_option("--listen", cmd.listen, "HOST:PORT to listen on (port 0: any free port)")
+      ->default_val("127.0.0.1:8080");
   c->add_option("--store", cmd.store, "folder of the embedded server's jobs (inputs, results, status)")
       ->default_val("aiw-store");
-  c->add_option("--jobs", cmd.jobs, "binds at a time (embedded: default 1; with --redis: workers in this process, default 0)")
+  c->add_option("--jobs", cmd.jobs,
+                "binds at a time (embedded: default 1; with --redis: workers in this process, default 0)")
       ->check(CLI::Range(0, 64));
   c->add_option("--max-queue", cmd.max_queue, "jobs waiting at most; more are refused with 429")
       ->default_val(64)
@@ -70,9 +76,12 @@ void add_serve_command(CLI::App& app, ServeCommand& cmd) {
 
 void add_worker_command(CLI::App& app, ServeCommand& cmd) {
   CLI::App* c = app.add_subcommand("worker", "bind jobs from a Redis queue shared with `aiw serve --redis` nodes");
-  c->add_option("--jobs", cmd.jobs, "binds at a time (each with its own device context)")->default_val(1)->check(CLI::Range(1, 64));
-  c->add_option("--name", cmd.worker_name, "this worker's consumer name (default: host and process id); a "
-                                           "restarted worker with the same name first re-runs its own unfinished jobs");
+  c->add_option("--jobs", cmd.jobs, "binds at a time (each with its own device context)")
+      ->default_val(1)
+      ->check(CLI::Range(1, 64));
+  c->add_option("--name", cmd.worker_name,
+                "this worker's consumer name (default: host and process id); a "
+                "restarted worker with the same name first re-runs its own unfinished jobs");
   add_worker_options(c, cmd);
   c->get_option("--redis")->required();
 }
@@ -122,7 +131,8 @@ std::vector<std::unique_ptr<VulkanContext>> open_worker_devices(const ServeComma
   for (int i = 0; i < n; ++i) {
     std::string note;
     devices.push_back(open_bind_device(cmd.device, note));
-    if (i == 0 && !note.empty()) log_line(cmd, note + (n > 1 ? " (one context per worker, " + std::to_string(n) + ")" : ""));
+    if (i == 0 && !note.empty())
+      log_line(cmd, note + (n > 1 ? " (one context per worker, " + std::to_string(n) + ")" : ""));
     if (!devices.back()) {  // CPU path: no more device work to open
       for (int k = i + 1; k < n; ++k) devices.push_back(nullptr);
       break;
@@ -215,10 +225,15 @@ int run_serve(ServeCommand cmd) {
 
   httplib::Server server;
   install_api(server, *backend, metrics, api);
-  const int port = listen.port == 0 ? server.bind_to_any_port(listen.host) : server.bind_to_port(listen.host, listen.port) ? listen.port : -1;
-  if (port <= 0) fail(ErrorKind::Usage, "--listen " + cmd.listen + ": cannot listen there (in use, or not an address of this machine)");
-  log_line(cmd, "listening on http://" + (listen.host.find(':') != std::string::npos ? "[" + listen.host + "]" : listen.host) +
-                    ":" + std::to_string(port) + " (" + (cmd.redis.empty() ? "store " + cmd.store : "redis " + cmd.redis) +
+  const int port = listen.port == 0                                ? server.bind_to_any_port(listen.host)
+                   : server.bind_to_port(listen.host, listen.port) ? listen.port
+                                                                   : -1;
+  if (port <= 0)
+    fail(ErrorKind::Usage,
+         "--listen " + cmd.listen + ": cannot listen there (in use, or not an address of this machine)");
+  log_line(cmd, "listening on http://" +
+                    (listen.host.find(':') != std::string::npos ? "[" + listen.host + "]" : listen.host) + ":" +
+                    std::to_string(port) + " (" + (cmd.redis.empty() ? "store " + cmd.store : "redis " + cmd.redis) +
                     ", " + std::to_string(jobs) + " worker" + (jobs == 1 ? "" : "s") +
                     (api.web_root.empty() ? ", no web page" : ", page " + api.web_root) + ")");
   if (!cmd.port_file.empty()) write_file_atomically(cmd.port_file, std::to_string(port) + "\n");

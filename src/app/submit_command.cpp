@@ -20,7 +20,9 @@ namespace aiw {
 
 void add_submit_command(CLI::App& app, SubmitCommand& cmd) {
   CLI::App* c = app.add_subcommand("submit", "bind a character on an aiw service (aiw serve) and download the result");
-  c->add_option("input", cmd.input, "the rigged character (.glb, or a self-contained .gltf)")->required()->check(CLI::ExistingFile);
+  c->add_option("input", cmd.input, "the rigged character (.glb, or a self-contained .gltf)")
+      ->required()
+      ->check(CLI::ExistingFile);
   c->add_option("-o,--output", cmd.output, "where to write the bound character (.glb)")->required();
   c->add_option("--server", cmd.server, "the service, e.g. http://127.0.0.1:8080")->required();
   c->add_option("--anatomy", cmd.anatomy, "anatomy manifest (JSON); it and the OBJ meshes it names are uploaded")
@@ -35,8 +37,10 @@ void add_submit_command(CLI::App& app, SubmitCommand& cmd) {
   c->add_option("--alpha", cmd.alpha, "bind smoothness alpha of Eq. 2, in [0, 1]")->check(CLI::Range(0.0, 1.0));
   c->add_option("--max-influences", cmd.max_influences, "most joints per vertex (1-8)")->check(CLI::Range(1, 8));
   c->add_option("--prune", cmd.prune, "drop weights below this share")->check(CLI::Range(0.0, 0.99));
-  c->add_option("--neighbors", cmd.neighbors, "voxel neighbourhood of the distance: 26 or 6")->check(CLI::IsMember({"6", "26"}));
-  c->add_option("--include-joints", cmd.include_joints, "joints to weight even if the rules would not (globs)")->delimiter(',');
+  c->add_option("--neighbors", cmd.neighbors, "voxel neighbourhood of the distance: 26 or 6")
+      ->check(CLI::IsMember({"6", "26"}));
+  c->add_option("--include-joints", cmd.include_joints, "joints to weight even if the rules would not (globs)")
+      ->delimiter(',');
   c->add_option("--exclude-joints", cmd.exclude_joints, "joints never to weight (globs)")->delimiter(',');
   c->add_flag("--verify", cmd.verify, "the worker also runs the CPU reference and fails on any difference");
   c->add_flag("-q,--quiet", cmd.quiet, "print nothing but errors");
@@ -119,7 +123,9 @@ class Client {
   }
 
   httplib::Result check(httplib::Result r, const std::string& what) {
-    if (!r) fail(ErrorKind::Device, "cannot reach the service at " + cmd_.server + " (" + what + "): " + httplib::to_string(r.error()));
+    if (!r)
+      fail(ErrorKind::Device,
+           "cannot reach the service at " + cmd_.server + " (" + what + "): " + httplib::to_string(r.error()));
     return r;
   }
 
@@ -128,9 +134,10 @@ class Client {
     httplib::Headers headers;
     if (!cmd_.idempotency_key.empty()) headers.emplace("Idempotency-Key", cmd_.idempotency_key);
     for (int attempt = 0;; ++attempt) {
-      httplib::Result r = check(cmd_.anatomy.empty() ? http_.Post(path, headers, read_all(cmd_.input), "model/gltf-binary")
-                                                     : http_.Post(path, headers, multipart()),
-                                "upload");
+      httplib::Result r =
+          check(cmd_.anatomy.empty() ? http_.Post(path, headers, read_all(cmd_.input), "model/gltf-binary")
+                                     : http_.Post(path, headers, multipart()),
+                "upload");
       if (r->status == 429 && attempt < 20) {  // queue full: wait as told
         const int wait = std::max(1, std::atoi(r->get_header_value("Retry-After").c_str()));
         note("the queue is full; retrying in " + std::to_string(wait) + " s");
@@ -144,8 +151,8 @@ class Client {
 
   httplib::MultipartFormDataItems multipart() {
     httplib::MultipartFormDataItems items;
-    items.push_back({"model", read_all(cmd_.input), std::filesystem::path(cmd_.input).filename().string(),
-                     "model/gltf-binary"});
+    items.push_back(
+        {"model", read_all(cmd_.input), std::filesystem::path(cmd_.input).filename().string(), "model/gltf-binary"});
     const std::string manifest = read_all(cmd_.anatomy);
     items.push_back({"anatomy", manifest, "anatomy.json", "application/json"});
     const std::filesystem::path dir = std::filesystem::path(cmd_.anatomy).parent_path();
@@ -168,15 +175,17 @@ class Client {
       const nlohmann::json j = nlohmann::json::parse(r->body);
       const std::string status = j.at("status");
       std::string line = status;
-      if (status == "queued" && j["position"].is_number()) line += " (position " + std::to_string(j["position"].get<int>()) + ")";
-      if (status == "running") line = j.value("stage", "") + " " + std::to_string(int(100 * j.value("fraction", 0.0))) + "%";
+      if (status == "queued" && j["position"].is_number())
+        line += " (position " + std::to_string(j["position"].get<int>()) + ")";
+      if (status == "running")
+        line = j.value("stage", "") + " " + std::to_string(int(100 * j.value("fraction", 0.0))) + "%";
       if (line != last) note(line), last = line;
       if (status == "done" || status == "failed" || status == "cancelled") return j;
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (cmd_.timeout > 0 && waited > cmd_.timeout) {
         http_.Delete(("/v1/binds/" + id).c_str());
-        fail(ErrorKind::Cancelled, "job " + id + " did not finish within --timeout " + std::to_string(int(cmd_.timeout)) +
-                                       " s; cancelled it");
+        fail(ErrorKind::Cancelled, "job " + id + " did not finish within --timeout " +
+                                       std::to_string(int(cmd_.timeout)) + " s; cancelled it");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
@@ -202,20 +211,23 @@ class Client {
 int run_submit(const SubmitCommand& cmd) {
   ::signal(SIGPIPE, SIG_IGN);  // a server refusing an upload (413) closes the socket while we write
   const auto t0 = std::chrono::steady_clock::now();
-  if (std::filesystem::path(cmd.output).extension() != ".glb") fail(ErrorKind::Usage, "output " + cmd.output + " must end in .glb");
+  if (std::filesystem::path(cmd.output).extension() != ".glb")
+    fail(ErrorKind::Usage, "output " + cmd.output + " must end in .glb");
   for (const auto& [path, ext] : {std::pair{cmd.output, ".glb"}, {cmd.report, ".json"}, {cmd.preview, ".png"}}) {
     if (path.empty()) continue;
     const auto folder = std::filesystem::path(path).has_parent_path() ? std::filesystem::path(path).parent_path()
                                                                       : std::filesystem::path(".");
     if (!std::filesystem::is_directory(folder))
       fail(ErrorKind::Output, "cannot write " + path + ": folder " + folder.string() + " does not exist");
-    if (std::filesystem::path(path).extension() != ext) fail(ErrorKind::Usage, "output " + path + " must end in " + ext);
+    if (std::filesystem::path(path).extension() != ext)
+      fail(ErrorKind::Usage, "output " + path + " must end in " + ext);
   }
   Client client(cmd);
   const std::string id = client.upload();
   client.note("job " + id + " on " + cmd.server);
   const nlohmann::json status = client.wait(id);
-  for (const auto& w : status.value("warnings", nlohmann::json::array())) client.note("warning: " + w.get<std::string>());
+  for (const auto& w : status.value("warnings", nlohmann::json::array()))
+    client.note("warning: " + w.get<std::string>());
   if (status["status"] == "cancelled") fail(ErrorKind::Cancelled, "job " + id + " was cancelled");
   if (status["status"] == "failed") {
     const nlohmann::json& e = status["error"];

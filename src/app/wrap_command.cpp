@@ -37,11 +37,13 @@ void add_wrap_command(CLI::App& app, WrapCommand& cmd) {
   w->add_option("--resolution", cmd.resolution, "voxels along the longest axis of the meshes' bounding box")
       ->default_val(384)
       ->check(CLI::Range(16, 2048));
-  w->add_option("--triangles", cmd.triangles, "decimate the skin to about this many triangles (0: keep the dense surface)")
+  w->add_option("--triangles", cmd.triangles,
+                "decimate the skin to about this many triangles (0: keep the dense surface)")
       ->default_val(20000)
       ->check(CLI::Range(0, 10000000));
-  w->add_option("--taubin", cmd.taubin, "Taubin smoothing iterations after extraction")->default_val(10)->check(
-      CLI::Range(0, 1000));
+  w->add_option("--taubin", cmd.taubin, "Taubin smoothing iterations after extraction")
+      ->default_val(10)
+      ->check(CLI::Range(0, 1000));
   w->add_option("--units", cmd.units,
                 "unit of the OBJ inputs and of the output when no manifest is given: m, cm, mm or metres per unit "
                 "(default mm); with a manifest, the output is in its skin frame and skin_units");
@@ -59,8 +61,7 @@ static double metres_per_unit_arg(const std::string& u) {
     size_t used = 0;
     const double v = std::stod(u, &used);
     if (used == u.size() && v > 0 && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   fail(ErrorKind::Usage, "--units " + u + ": use m, cm, mm or a positive number of metres per unit");
 }
 
@@ -78,20 +79,25 @@ int run_wrap(const WrapCommand& cmd) {
   };
   std::vector<std::string> manifests, objs;
   for (const auto& in : cmd.inputs) {
-    if (has_extension(in, ".json")) manifests.push_back(in);
-    else if (has_extension(in, ".obj")) objs.push_back(in);
-    else fail(ErrorKind::Usage, "input " + in + ": give anatomy manifests (.json) or OBJ files (.obj)");
+    if (has_extension(in, ".json"))
+      manifests.push_back(in);
+    else if (has_extension(in, ".obj"))
+      objs.push_back(in);
+    else
+      fail(ErrorKind::Usage, "input " + in + ": give anatomy manifests (.json) or OBJ files (.obj)");
   }
   if (!manifests.empty() && !cmd.units.empty())
-    fail(ErrorKind::Usage, "--units applies only without a manifest: with one, the output is in the manifest's skin "
-                           "frame and skin_units");
+    fail(ErrorKind::Usage,
+         "--units applies only without a manifest: with one, the output is in the manifest's skin "
+         "frame and skin_units");
   std::vector<TriMesh> meshes;
   glm::dmat4 obj_to_out(1.0);
   double metres_per_unit = metres_per_unit_arg(cmd.units);
   std::vector<std::string> warnings;
   for (size_t i = 0; i < manifests.size(); ++i) {
     const ManifestMeshes mm = load_manifest_meshes(manifests[i]);
-    if (i == 0) obj_to_out = mm.obj_to_skin, metres_per_unit = mm.skin_metres_per_unit;
+    if (i == 0)
+      obj_to_out = mm.obj_to_skin, metres_per_unit = mm.skin_metres_per_unit;
     else if (mm.skin_metres_per_unit != metres_per_unit || mm.obj_to_skin != obj_to_out)
       fail(ErrorKind::Usage, manifests[i] + ": its units or transform differ from " + manifests[0] +
                                  "'s; wrap one manifest at a time, or give them the same frame");

@@ -7,13 +7,13 @@
 namespace aiw {
 
 enum class ErrorKind {
-  Usage = 2,     // bad command-line arguments
-  Input = 3,     // an input file (glTF, OBJ, manifest) is missing, malformed or inconsistent
-  Bind = 4,      // the input is well formed but the bind cannot be computed (a vertex no bone reaches, ...)
-  Output = 5,    // the output could not be written
-  Device = 6,    // no usable Vulkan device, or the device failed (lost, out of memory, a limit too small)
+  Usage = 2,      // bad command-line arguments
+  Input = 3,      // an input file (glTF, OBJ, manifest) is missing, malformed or inconsistent
+  Bind = 4,       // the input is well formed but the bind cannot be computed (a vertex no bone reaches, ...)
+  Output = 5,     // the output could not be written
+  Device = 6,     // no usable Vulkan device, or the device failed (lost, out of memory, a limit too small)
   Cancelled = 8,  // the bind was cancelled (a service's DELETE or job timeout; aiw::Cancelled)
-  Internal = 70  // a bug: an invariant of aiw itself failed
+  Internal = 70   // a bug: an invariant of aiw itself failed
 };
 
 class Error : public std::runtime_error {

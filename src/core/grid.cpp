@@ -14,8 +14,8 @@ glm::i64vec3 GridSpec::snap(const glm::dvec3& p) const {
 
 GridSpec make_grid(const glm::dvec3& bmin, const glm::dvec3& bmax, int resolution) {
   if (resolution < 8 || resolution > kMaxResolution)
-    fail(ErrorKind::Usage, "resolution " + std::to_string(resolution) + " is outside 8.." +
-                               std::to_string(kMaxResolution));
+    fail(ErrorKind::Usage,
+         "resolution " + std::to_string(resolution) + " is outside 8.." + std::to_string(kMaxResolution));
   const glm::dvec3 ext = bmax - bmin;
   if (!(std::isfinite(ext.x) && std::isfinite(ext.y) && std::isfinite(ext.z)) || ext.x < 0 || ext.y < 0 || ext.z < 0)
     fail(ErrorKind::Input, "the mesh has no finite bounding box (no vertices, or NaN positions)");

@@ -20,7 +20,7 @@ enum class VoxelClass : uint8_t { Exterior = 0, Interior = 1, Boundary = 2 };
 
 constexpr int kGridMargin = 2;
 constexpr int64_t kLatticeUnits = kLatticeUnitsPerVoxel;  // lattice points per voxel width (int64 arithmetic)
-constexpr int kMaxResolution = 2048;      // keeps every lattice product inside int64 (see voxelize.hpp)
+constexpr int kMaxResolution = 2048;                      // keeps every lattice product inside int64 (see voxelize.hpp)
 
 struct GridSpec {
   glm::dvec3 origin{0.0};  // min corner of voxel (0,0,0), in mesh units

@@ -14,7 +14,8 @@ namespace aiw {
 
 template <class F>
 void parallel_for(size_t n, int threads, F&& f, size_t chunk = 1) {
-  const size_t workers = std::min<size_t>(n, threads > 0 ? size_t(threads) : std::max(1u, std::thread::hardware_concurrency()));
+  const size_t workers =
+      std::min<size_t>(n, threads > 0 ? size_t(threads) : std::max(1u, std::thread::hardware_concurrency()));
   if (workers <= 1) {
     for (size_t i = 0; i < n; ++i) f(i);
     return;

@@ -34,16 +34,16 @@ AIW_SHARED_UINT(UNREACHED, kUnreached, 0xFFFFFFFFu)     // the distance of a vox
 // Bricks are BRICK^3 voxels; a voxel's slot is brick * BRICK^3 + x + BRICK * (y + BRICK * z).
 AIW_SHARED_INT(BRICK, kBrick, 4)
 AIW_SHARED_UINT(NOT_TRAVERSABLE, kNotTraversable, 0xFFFFFFFFu)  // slot class of a slot that is no part of the graph
-AIW_SHARED_UINT(MIXED, kMixedClasses, 0xFFFFFFFFu)  // brick class of a brick whose voxels differ in class
-AIW_SHARED_UINT(NOWHERE, kNowhere, 0xFFFFFFFFu)     // distance slot of a voxel that is not traversable
-AIW_SHARED_UINT(FAR, kFar, 0xFFFFFFFEu)             // distance of a traversable voxel not reached (yet)
+AIW_SHARED_UINT(MIXED, kMixedClasses, 0xFFFFFFFFu)              // brick class of a brick whose voxels differ in class
+AIW_SHARED_UINT(NOWHERE, kNowhere, 0xFFFFFFFFu)                 // distance slot of a voxel that is not traversable
+AIW_SHARED_UINT(FAR, kFar, 0xFFFFFFFEu)                         // distance of a traversable voxel not reached (yet)
 // Workgroup size of the pass kernels (relax, mark): one (brick, bone) entry per invocation.
 AIW_SHARED_UINT(ENTRIES_PER_GROUP, kEntriesPerGroup, 32u)
 // Words of the relaxation's control buffer.
-AIW_SHARED_UINT(CTRL_COUNT, kCtrlCount, 0u)        // [2]: entries in list half 0 / 1
-AIW_SHARED_UINT(CTRL_ARGS, kCtrlArgs, 2u)          // [2][3]: VkDispatchIndirectCommand for list half 0 / 1
-AIW_SHARED_UINT(CTRL_OVERFLOW, kCtrlOverflow, 8u)  // nonzero: a candidate distance reached FAR
-AIW_SHARED_UINT(CTRL_UPDATES, kCtrlUpdates, 9u)    // voxel values lowered in the current pass
+AIW_SHARED_UINT(CTRL_COUNT, kCtrlCount, 0u)                  // [2]: entries in list half 0 / 1
+AIW_SHARED_UINT(CTRL_ARGS, kCtrlArgs, 2u)                    // [2][3]: VkDispatchIndirectCommand for list half 0 / 1
+AIW_SHARED_UINT(CTRL_OVERFLOW, kCtrlOverflow, 8u)            // nonzero: a candidate distance reached FAR
+AIW_SHARED_UINT(CTRL_UPDATES, kCtrlUpdates, 9u)              // voxel values lowered in the current pass
 AIW_SHARED_UINT(CTRL_UPDATES_TOTAL, kCtrlUpdatesTotal, 10u)  // [2]: 64-bit total (lo, hi)
 // [2]: 64-bit total of (brick, bone) entries visited after the first pass (lo, hi)
 AIW_SHARED_UINT(CTRL_VISITS_TOTAL, kCtrlVisitsTotal, 12u)
@@ -54,7 +54,7 @@ AIW_SHARED_UINT(CTRL_HISTORY_WORDS, kCtrlHistoryWords, 64u)  // most passes per 
 // The most influences a vertex keeps: the slots of JOINTS_0 + JOINTS_1 (--max-influences 1..8).
 AIW_SHARED_INT(MAX_INFLUENCES, kMaxInfluences, 8)
 // shaders/weights_topk.comp writes per vertex: [count, bone 0..7, weight bits 0..7].
-AIW_SHARED_UINT(WEIGHT_RECORD_BONES, kWeightRecordBones, 1u)    // first bone word
+AIW_SHARED_UINT(WEIGHT_RECORD_BONES, kWeightRecordBones, 1u)      // first bone word
 AIW_SHARED_UINT(WEIGHT_RECORD_WEIGHTS, kWeightRecordWeights, 9u)  // first weight word (float bits)
 AIW_SHARED_UINT(WEIGHT_RECORD_WORDS, kWeightRecordWords, 17u)     // 1 + 2 * MAX_INFLUENCES
 

@@ -50,11 +50,15 @@ std::vector<VoxelClass> VoxelBricks::dense() const {
   std::vector<VoxelClass> out(size_t(spec.count()), VoxelClass::Exterior);
   for (size_t b = 0; b < bricks(); ++b) {
     const int64_t cell = cell_of_brick[b];
-    const glm::ivec3 c0 = glm::ivec3(int(cell % cells.x), int((cell / cells.x) % cells.y), int(cell / (int64_t(cells.x) * cells.y))) * kVoxelBrick;
+    const glm::ivec3 c0 =
+        glm::ivec3(int(cell % cells.x), int((cell / cells.x) % cells.y), int(cell / (int64_t(cells.x) * cells.y))) *
+        kVoxelBrick;
     for (int bit = 0; bit < kVoxelBrickVoxels; ++bit) {
       const glm::ivec3 c = c0 + glm::ivec3(bit & 3, (bit >> 2) & 3, bit >> 4);
-      if ((boundary[b] >> bit) & 1) out[size_t(spec.index(c.x, c.y, c.z))] = VoxelClass::Boundary;
-      else if ((interior[b] >> bit) & 1) out[size_t(spec.index(c.x, c.y, c.z))] = VoxelClass::Interior;
+      if ((boundary[b] >> bit) & 1)
+        out[size_t(spec.index(c.x, c.y, c.z))] = VoxelClass::Boundary;
+      else if ((interior[b] >> bit) & 1)
+        out[size_t(spec.index(c.x, c.y, c.z))] = VoxelClass::Interior;
     }
   }
   return out;

@@ -1,8 +1,8 @@
 // CPU reference for Eq. 1: Dijkstra over the traversable voxels in exact fixed point.
 #include "cpu/anatomic_distance.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/error.hpp"
@@ -13,8 +13,9 @@ uint32_t step_cost(int step_kind, double beta) {
   static const double length[3] = {1.0, std::sqrt(2.0), std::sqrt(3.0)};
   if (!std::isfinite(beta) || beta < 0) fail(ErrorKind::Input, "a pass penalty beta must be a finite number >= 0");
   const double units = std::round(double(kDistanceUnits) * length[step_kind] * (1.0 + beta));
-  if (units >= double(kUnreached) / 4) fail(ErrorKind::Input, "a pass penalty beta of " + std::to_string(beta) +
-                                                                  " is too large for the fixed-point distance");
+  if (units >= double(kUnreached) / 4)
+    fail(ErrorKind::Input,
+         "a pass penalty beta of " + std::to_string(beta) + " is too large for the fixed-point distance");
   return uint32_t(units);
 }
 

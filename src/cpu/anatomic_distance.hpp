@@ -2,16 +2,16 @@
 //
 //   d[n(u)] = d[u] + w + beta[i][m(n(u))] * w                                   (Eq. 1)
 //
-// docs/method.md ("Stage 2: anatomic distance (Eq. 1)") fixes what the abstract leaves open: a step from a voxel to one of its 26 (or 6)
-// neighbours costs |offset| * w * (1 + beta[bone][muscle of the voxel entered]), with |offset| = 1,
+// docs/method.md ("Stage 2: anatomic distance (Eq. 1)") fixes what the abstract leaves open: a step from a voxel to one
+// of its 26 (or 6) neighbours costs |offset| * w * (1 + beta[bone][muscle of the voxel entered]), with |offset| = 1,
 // sqrt 2 or sqrt 3. Distances are unsigned 32-bit fixed point, kDistanceUnits per voxel width; each
 // of the three step lengths times (1 + beta) is rounded once to units (step_cost), so every path
 // length is an exact integer sum and the shortest value is unique: the GPU relaxation has to equal
 // this reference exactly (==).
 //
-// The graph is the set of traversable voxels (Boundary or Interior, never Exterior; cpu/traversal_graph.hpp). Voxels inside
-// other bones cost nothing extra. Where muscles overlap, a voxel carries the set of muscles that
-// contain it and the step into it costs the largest beta among them for the bone being solved.
+// The graph is the set of traversable voxels (Boundary or Interior, never Exterior; cpu/traversal_graph.hpp). Voxels
+// inside other bones cost nothing extra. Where muscles overlap, a voxel carries the set of muscles that contain it and
+// the step into it costs the largest beta among them for the bone being solved.
 #pragma once
 #include <array>
 #include <cstdint>

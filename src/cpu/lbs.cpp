@@ -47,7 +47,8 @@ SkinnedPositionsNormals skin_positions_normals(const std::vector<glm::vec3>& res
   return out;
 }
 
-std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles) {
+std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions,
+                                      const std::vector<glm::uvec3>& triangles) {
   std::vector<glm::dvec3> acc(positions.size(), glm::dvec3(0.0));
   for (const auto& t : triangles) {
     if (t.x >= positions.size() || t.y >= positions.size() || t.z >= positions.size()) continue;

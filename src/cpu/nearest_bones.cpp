@@ -124,9 +124,7 @@ NearestBones nearest_bones_in_group(const DistanceProblem& p, const std::vector<
   // refuses the commonest offer (a neighbour behind the bone's wavefront) without reading the row.
   std::vector<uint64_t> settled_bits(g.size(), 0);
   const bool bits_exact = *std::max_element(group.begin(), group.end()) < 64;
-  auto row = [&](uint32_t v) {
-    return Row{&slots[size_t(v) * size_t(k)], k, settled[v]};
-  };
+  auto row = [&](uint32_t v) { return Row{&slots[size_t(v) * size_t(k)], k, settled[v]}; };
   size_t queued = 0;
   for (uint32_t b : group)
     for (uint32_t s : p.sources[b]) {
@@ -194,7 +192,8 @@ NearestBones nearest_bones(const DistanceProblem& p, int k, int threads) {
   const std::vector<std::vector<uint32_t>> groups = bones_by_metric(p);
   if (groups.empty()) fail(ErrorKind::Internal, "nearest bones: no bones");
   std::vector<NearestBones> parts(groups.size());
-  parallel_for(groups.size(), std::max(1, threads), [&](size_t i) { parts[i] = nearest_bones_in_group(p, groups[i], k); });
+  parallel_for(groups.size(), std::max(1, threads),
+               [&](size_t i) { parts[i] = nearest_bones_in_group(p, groups[i], k); });
   if (parts.size() == 1) return std::move(parts[0]);
   return merge_groups(parts, p.graph->size(), k);
 }

@@ -10,8 +10,8 @@
 namespace aiw {
 
 const std::vector<NeighborOffset>& neighbor_offsets(int neighbors) {
-  static const std::vector<NeighborOffset> six = {
-      {{-1, 0, 0}, 0}, {{1, 0, 0}, 0}, {{0, -1, 0}, 0}, {{0, 1, 0}, 0}, {{0, 0, -1}, 0}, {{0, 0, 1}, 0}};
+  static const std::vector<NeighborOffset> six = {{{-1, 0, 0}, 0}, {{1, 0, 0}, 0},  {{0, -1, 0}, 0},
+                                                  {{0, 1, 0}, 0},  {{0, 0, -1}, 0}, {{0, 0, 1}, 0}};
   static const std::vector<NeighborOffset> twenty_six = [] {
     std::vector<NeighborOffset> v;
     for (int z = -1; z <= 1; ++z)
@@ -67,9 +67,9 @@ TraversalGraph build_traversal_graph(const VoxelBricks& skin) {
   const glm::ivec3 last = g.spec.dims - 1;
   for (size_t b = 0; b < nb; ++b) {
     const int64_t cell = skin.cell_of_brick[b];
-    const glm::ivec3 c0 =
-        glm::ivec3(int(cell % g.cells.x), int((cell / g.cells.x) % g.cells.y), int(cell / (int64_t(g.cells.x) * g.cells.y))) *
-        kVoxelBrick;
+    const glm::ivec3 c0 = glm::ivec3(int(cell % g.cells.x), int((cell / g.cells.x) % g.cells.y),
+                                     int(cell / (int64_t(g.cells.x) * g.cells.y))) *
+                          kVoxelBrick;
     for (int d = 0; d < 27; ++d) {
       const glm::ivec3 n = c0 / kVoxelBrick + glm::ivec3(d % 3, d / 3 % 3, d / 9) - 1;
       const bool inside = glm::all(glm::greaterThanEqual(n, glm::ivec3(0))) && glm::all(glm::lessThan(n, g.cells));
@@ -104,7 +104,11 @@ void assign_muscle_classes(TraversalGraph& g, const std::vector<uint64_t>& mask_
     if (m != 0) {
       bool found = false;
       for (const auto& [mask, idx] : seen)
-        if (mask == m) { c = idx; found = true; break; }
+        if (mask == m) {
+          c = idx;
+          found = true;
+          break;
+        }
       if (!found) {
         if (classes.masks.size() >= 65535) fail(ErrorKind::Bind, "too many distinct muscle overlaps");
         c = uint16_t(classes.masks.size());

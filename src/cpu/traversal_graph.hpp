@@ -52,7 +52,8 @@ struct TraversalGraph {
   }
   // The same for c known to lie inside the grid (e.g. a neighbour of a traversable voxel).
   int32_t compact_in_grid(const glm::ivec3& c) const {
-    const int32_t b = brick_of_cell[size_t((c.x >> 2) + int64_t(cells.x) * ((c.y >> 2) + int64_t(cells.y) * (c.z >> 2)))];
+    const int32_t b =
+        brick_of_cell[size_t((c.x >> 2) + int64_t(cells.x) * ((c.y >> 2) + int64_t(cells.y) * (c.z >> 2)))];
     return b < 0 ? -1 : compact_of_slot[size_t(b) * kVoxelBrickVoxels + size_t(brick_bit(c))];
   }
   // Compact index of grid voxel `grid_index` (linear), or -1.

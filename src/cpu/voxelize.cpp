@@ -77,7 +77,8 @@ void check_lattice_bounds(const GridSpec& grid, const std::vector<LatticeTriangl
       fail(ErrorKind::Internal, "a voxel grid dimension is outside 1.." + std::to_string(kMaxGridDim));
   for (const auto& t : triangles)
     if (!within_lattice_limit(t.v[0]) || !within_lattice_limit(t.v[1]) || !within_lattice_limit(t.v[2]))
-      fail(ErrorKind::Internal, "a lattice triangle has a coordinate beyond kLatticeLimit; snap it with snap_triangles");
+      fail(ErrorKind::Internal,
+           "a lattice triangle has a coordinate beyond kLatticeLimit; snap it with snap_triangles");
 }
 
 std::vector<LatticeTriangle> snap_triangles(const GridSpec& grid, const TriMesh& mesh) {

@@ -101,8 +101,8 @@ std::vector<LatticeTriangle> snap_triangles(const GridSpec& grid, const TriMesh&
 // Stage 1a: sets flags[i] = 1 for every voxel whose closed box overlaps a triangle (the SAT test
 // above; touching counts). Never clears a flag, so several meshes can be ORed into one grid.
 // `flags` is zero-filled to grid.count() when empty and must otherwise have that size.
-void mark_boundary(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles,
-                   std::vector<uint8_t>& flags, const std::function<void(double)>& progress = {});
+void mark_boundary(const GridSpec& grid, const std::vector<LatticeTriangle>& triangles, std::vector<uint8_t>& flags,
+                   const std::function<void(double)>& progress = {});
 
 // Stage 1b: for every voxel, the number of axes (0..3) whose two rays both see a nonzero winding
 // at the voxel centre (the rule above). Size grid.count().
@@ -157,7 +157,8 @@ std::vector<VoxelClass> voxelize_skin(const GridSpec& grid, const TriMesh& skin,
 // (see "Memory") with at most `slab_voxels` voxels per slab (and at least one brick layer).
 constexpr uint64_t kCpuSlabVoxels = uint64_t(1) << 24;
 VoxelBricks voxelize_skin_bricks(const GridSpec& grid, const TriMesh& skin,
-                                 const std::function<void(double)>& progress = {}, uint64_t slab_voxels = kCpuSlabVoxels);
+                                 const std::function<void(double)>& progress = {},
+                                 uint64_t slab_voxels = kCpuSlabVoxels);
 
 // Voxels along z of the slabs of a grid with `dims`: whole brick layers, as many as `slab_voxels` allows
 // (at least one, at most the grid's).

@@ -12,7 +12,8 @@ namespace aiw {
 namespace {
 
 // Appends the bricks of the slab's cell layers to `out`; flags and votes are the slab's, dense.
-void append_slab(VoxelBricks& out, int z0, int z1, const std::vector<uint8_t>& flags, const std::vector<uint8_t>& votes) {
+void append_slab(VoxelBricks& out, int z0, int z1, const std::vector<uint8_t>& flags,
+                 const std::vector<uint8_t>& votes) {
   const GridSpec& g = out.spec;
   const int64_t nx = g.dims.x, ny = g.dims.y;
   for (int cz = z0 / kVoxelBrick; cz * kVoxelBrick < z1; ++cz)
@@ -23,8 +24,10 @@ void append_slab(VoxelBricks& out, int z0, int z1, const std::vector<uint8_t>& f
           const glm::ivec3 c = glm::ivec3(cx, cy, cz) * kVoxelBrick + glm::ivec3(bit & 3, (bit >> 2) & 3, bit >> 4);
           if (c.x >= nx || c.y >= ny || c.z >= z1) continue;
           const size_t i = size_t(c.x + nx * (c.y + ny * (c.z - z0)));
-          if (flags[i]) bnd |= uint64_t(1) << bit;
-          else if (interior_by_votes(votes[i])) inr |= uint64_t(1) << bit;
+          if (flags[i])
+            bnd |= uint64_t(1) << bit;
+          else if (interior_by_votes(votes[i]))
+            inr |= uint64_t(1) << bit;
         }
         out.append(out.cell_of(glm::ivec3(cx, cy, cz) * kVoxelBrick), bnd, inr);
       }

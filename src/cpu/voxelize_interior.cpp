@@ -16,8 +16,8 @@ namespace aiw {
 
 namespace {
 
-constexpr int64_t W = kLatticeUnits;        // voxel width in lattice units
-constexpr int64_t kHalf = kLatticeUnits / 2;  // voxel centre offset
+constexpr int64_t W = kLatticeUnits;             // voxel width in lattice units
+constexpr int64_t kHalf = kLatticeUnits / 2;     // voxel centre offset
 constexpr size_t kBandBytes = size_t(16) << 20;  // per-band winding buffer budget (4 Mi voxels)
 
 struct Point2 {
@@ -90,9 +90,9 @@ void centre_range(int64_t a, int64_t b, int64_t dim, int64_t& lo, int64_t& hi) {
 struct Band {
   int a, u, w, band_axis;
   int64_t b0, b1;
-  glm::i64vec3 dims;            // the band's voxel dims (dims[band_axis] = b1 − b0)
-  std::vector<int32_t> delta;   // per voxel, band-local linear index
-  std::vector<int32_t> total;   // per column, indexed by column_of
+  glm::i64vec3 dims;           // the band's voxel dims (dims[band_axis] = b1 − b0)
+  std::vector<int32_t> delta;  // per voxel, band-local linear index
+  std::vector<int32_t> total;  // per column, indexed by column_of
 
   int64_t local_index(const glm::i64vec3& c) const { return c.x + dims.x * (c.y + dims.y * c.z); }
   // Columns are numbered by their two non-a coordinates, lower axis first.
@@ -131,15 +131,18 @@ void add_crossings(const GridSpec& grid, const LatticeTriangle& tri, Band& band)
   const bool band_is_u = band.band_axis == band.u;
   const int64_t u_lo = band_is_u ? band.b0 : 0, u_hi = band_is_u ? band.b1 - 1 : INT64_MAX;
   const int64_t w_lo = band_is_u ? 0 : band.b0, w_hi = band_is_u ? INT64_MAX : band.b1 - 1;
-  for_each_crossing(grid, tri, band.a, [&](int64_t iu, int64_t iw, int64_t k, int sign) {
-    glm::i64vec3 local;
-    local[band.u] = iu;
-    local[band.w] = iw;
-    local[band.band_axis] -= band.b0;
-    local[band.a] = std::max<int64_t>(k, 0);
-    band.total[size_t(band.column_of(local))] += sign;
-    if (k < dim_a) band.delta[size_t(band.local_index(local))] += sign;
-  }, u_lo, u_hi, w_lo, w_hi);
+  for_each_crossing(
+      grid, tri, band.a,
+      [&](int64_t iu, int64_t iw, int64_t k, int sign) {
+        glm::i64vec3 local;
+        local[band.u] = iu;
+        local[band.w] = iw;
+        local[band.band_axis] -= band.b0;
+        local[band.a] = std::max<int64_t>(k, 0);
+        band.total[size_t(band.column_of(local))] += sign;
+        if (k < dim_a) band.delta[size_t(band.local_index(local))] += sign;
+      },
+      u_lo, u_hi, w_lo, w_hi);
 }
 
 // Prefix-sums every column of the band (in memory order, a running sum per column) and calls
@@ -222,7 +225,8 @@ ZColumns z_columns(const GridSpec& grid, const std::vector<LatticeTriangle>& tri
   const size_t columns = size_t(grid.dims.x) * size_t(grid.dims.y);
   ZColumns z{std::vector<int32_t>(columns, 0), std::vector<int32_t>(columns, 0)};
   for (const LatticeTriangle& t : triangles)
-    for_each_crossing(grid, t, 2, [&](int64_t x, int64_t y, int64_t, int sign) { z.total[size_t(x + grid.dims.x * y)] += sign; });
+    for_each_crossing(grid, t, 2,
+                      [&](int64_t x, int64_t y, int64_t, int sign) { z.total[size_t(x + grid.dims.x * y)] += sign; });
   return z;
 }
 

@@ -2,8 +2,8 @@
 //
 //   w_ij = ( 1 / ((1 - alpha) d_ij + alpha d_ij^2) )^2,   alpha in [0, 1]              (Eq. 2)
 //
-// with d_ij in voxel widths (docs/method.md, "Stage 3: weights (Eq. 2)"), clamped below to kMinWeightDistance. Per vertex the
-// weights are normalised, weights under `prune` (relative, after normalising) are dropped, the
+// with d_ij in voxel widths (docs/method.md, "Stage 3: weights (Eq. 2)"), clamped below to kMinWeightDistance. Per
+// vertex the weights are normalised, weights under `prune` (relative, after normalising) are dropped, the
 // `max_influences` largest are kept (ties: lower bone index first) and renormalised to sum 1.
 #pragma once
 #include <array>
@@ -27,7 +27,7 @@ struct WeightOptions {
 };
 
 struct VertexWeights {
-  int count = 0;                              // influences used, 1..max_influences
+  int count = 0;                                // influences used, 1..max_influences
   std::array<uint16_t, kMaxInfluences> bone{};  // bone indices, largest weight first
   std::array<float, kMaxInfluences> weight{};   // sum exactly 1 in float arithmetic up to 1e-7
 };

@@ -20,9 +20,9 @@ namespace {
 // The control words (kCtrl*) and kEntriesPerGroup are shared with the shaders: core/shared_constants.h.
 constexpr uint32_t kHistory = kCtrlHistoryWords;  // most passes per batch (one history word each)
 constexpr uint32_t kControlWords = kCtrlHistory + kHistory;
-constexpr uint32_t kMaxLocalIterations = 16;      // keeps every loop of the shaders tiny (lavapipe's cut)
+constexpr uint32_t kMaxLocalIterations = 16;  // keeps every loop of the shaders tiny (lavapipe's cut)
 constexpr uint32_t kMaxBonesPerGroup = 64;
-constexpr uint64_t kMaxPasses = 10'000'000;       // a guard only: the passes stop when nothing changes
+constexpr uint64_t kMaxPasses = 10'000'000;  // a guard only: the passes stop when nothing changes
 
 struct PassPush {  // shaders/include/anatomic_distance_pass.glsl
   uint32_t parity, stamp, nbricks, nclasses, list_capacity, local_iterations, lower_bounds;
@@ -96,7 +96,8 @@ struct Solver {
     init = &ctx.pipeline(shaders::anatomic_distance_init(), 2, sizeof(InitPush));
     seed = &ctx.pipeline(shaders::anatomic_distance_seed(), 2, sizeof(SeedPush));
     if (relax->invocations_per_group() != kEntriesPerGroup || mark->invocations_per_group() != kEntriesPerGroup)
-      fail(ErrorKind::Internal, "anatomic_distance_relax.comp and anatomic_distance_gpu.cpp disagree on the workgroup size");
+      fail(ErrorKind::Internal,
+           "anatomic_distance_relax.comp and anatomic_distance_gpu.cpp disagree on the workgroup size");
 
     stride = uint64_t(layout.bricks) * kBrickVoxels;
     const uint64_t range = ctx.info().max_storage_buffer_range;
@@ -118,8 +119,8 @@ struct Solver {
     neighbor = Buffer(ctx, layout.neighbor.size() * 4, MemoryUse::DeviceLocal, "brick neighbour table");
     neighbor.upload(layout.neighbor);
     control = Buffer(ctx, kControlWords * 4, MemoryUse::HostVisible, "relaxation control words");
-    costs_buf = Buffer(ctx, uint64_t(group_size) * (layout.classes + 1) * 16, MemoryUse::DeviceLocal,
-                       "step costs per bone");
+    costs_buf =
+        Buffer(ctx, uint64_t(group_size) * (layout.classes + 1) * 16, MemoryUse::DeviceLocal, "step costs per bone");
     const uint64_t capacity = uint64_t(group_size) * layout.bricks;
     lists = Buffer(ctx, 2 * capacity * 4, MemoryUse::DeviceLocal, "active brick lists");
     stamps = Buffer(ctx, capacity * 4, MemoryUse::DeviceLocal, "active brick stamps");
@@ -211,7 +212,7 @@ struct Solver {
     const uint32_t* ctl = control_words();
     uint32_t parity = 0, stamp = 1, batch = 8;
     uint64_t passes_here = 0;
-    const PassPush base{0, 0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), local_iterations,
+    const PassPush base{0,     0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), local_iterations,
                         bounds};
     while (current > 0) {
       rec.timestamp();
@@ -224,8 +225,7 @@ struct Solver {
         rec.dispatch_indirect(*relax, {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits},
                               push, control, args);
         rec.barrier();
-        rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control,
-                              args);
+        rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control, args);
         rec.barrier();
         rec.dispatch(*finalize, {control}, FinalizePush{parity, max_groups_x, k}, 1);
         rec.barrier();
@@ -315,15 +315,16 @@ std::vector<std::vector<uint32_t>> anatomic_distance_gpu(VulkanContext& ctx, con
     rec.submit_and_wait();
     // One read-back for the group (each download is a staging copy and a wait on a discrete GPU).
     const std::vector<uint32_t> rows = compact.download_vector<uint32_t>(size_t(count) * row);
-    for (uint32_t b = 0; b < count; ++b) out[first + b].assign(rows.begin() + long(b * row), rows.begin() + long(b * row + n));
+    for (uint32_t b = 0; b < count; ++b)
+      out[first + b].assign(rows.begin() + long(b * row), rows.begin() + long(b * row + n));
   });
   st.wall_ms = ms_since(t0);
   return out;
 }
 
 std::vector<uint32_t> anatomic_distance_gpu_sampled(VulkanContext& ctx, const DistanceProblem& problem,
-                                                   const std::vector<int32_t>& sample_voxels, GpuDistanceStats* stats,
-                                                   const GpuDistanceOptions& options) {
+                                                    const std::vector<int32_t>& sample_voxels, GpuDistanceStats* stats,
+                                                    const GpuDistanceOptions& options) {
   const TraversalGraph& graph = *problem.graph;
   const auto t0 = std::chrono::steady_clock::now();
   GpuDistanceStats local;
@@ -352,8 +353,8 @@ std::vector<uint32_t> anatomic_distance_gpu_sampled(VulkanContext& ctx, const Di
       const uint64_t n = std::min<uint64_t>(chunk, nv - v0);
       CommandRecorder rec(ctx);
       rec.dispatch(sample,
-                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), BufferRange(slot_buf, v0 * 4, n * 4),
-                    BufferRange(result, 0, n * count * 4)},
+                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4),
+                    BufferRange(slot_buf, v0 * 4, n * 4), BufferRange(result, 0, n * count * 4)},
                    SamplePush{uint32_t(n * count), count, uint32_t(solver.stride)}, n * count);
       rec.submit_and_wait();
       host.resize(n * count);

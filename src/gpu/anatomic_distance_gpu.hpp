@@ -36,24 +36,24 @@ namespace aiw {
 
 // Tuning knobs; the defaults are what the measurements chose. Tests use them to force rare paths.
 struct GpuDistanceOptions {
-  uint32_t bones_per_group = 0;   // bones solved in the same passes; 0: as many as fit (at most 64)
-  uint32_t local_iterations = 8;  // rounds (a forward and a backward sweep) per brick visit, 1..16
-  uint32_t max_groups_x = 0;      // workgroups per row of a 2D indirect dispatch; 0: the device limit
+  uint32_t bones_per_group = 0;       // bones solved in the same passes; 0: as many as fit (at most 64)
+  uint32_t local_iterations = 8;      // rounds (a forward and a backward sweep) per brick visit, 1..16
+  uint32_t max_groups_x = 0;          // workgroups per row of a 2D indirect dispatch; 0: the device limit
   std::function<void()> after_batch;  // called after each batch of passes (nothing in flight); may throw to stop
 };
 
 struct GpuDistanceStats {
   uint32_t bones = 0;
-  uint32_t bone_groups = 0;      // groups of bones solved in the same passes
-  uint32_t bricks = 0;           // bricks holding a traversable voxel
-  uint64_t passes = 0;           // relaxation passes with a non-empty active list, over all groups
-  uint64_t brick_visits = 0;     // (brick, bone) workgroups run
-  uint64_t voxel_updates = 0;    // voxel distances lowered (one per voxel per visit that lowered it)
-  uint32_t max_active = 0;       // longest active list of a pass
+  uint32_t bone_groups = 0;               // groups of bones solved in the same passes
+  uint32_t bricks = 0;                    // bricks holding a traversable voxel
+  uint64_t passes = 0;                    // relaxation passes with a non-empty active list, over all groups
+  uint64_t brick_visits = 0;              // (brick, bone) workgroups run
+  uint64_t voxel_updates = 0;             // voxel distances lowered (one per voxel per visit that lowered it)
+  uint32_t max_active = 0;                // longest active list of a pass
   std::vector<uint32_t> active_per_pass;  // active (brick, bone) entries of each pass, groups in order
-  double device_ms = 0;          // GPU time of the relaxation passes (timestamps)
-  double wall_ms = 0;            // the whole call: layout, uploads, passes, read-back
-  std::string summary() const;   // one line
+  double device_ms = 0;                   // GPU time of the relaxation passes (timestamps)
+  double wall_ms = 0;                     // the whole call: layout, uploads, passes, read-back
+  std::string summary() const;            // one line
 };
 
 // For each bone of the problem, the distance at each compact voxel, equal (==) to
@@ -65,8 +65,8 @@ std::vector<std::vector<uint32_t>> anatomic_distance_gpu(VulkanContext& ctx, con
 // The same solve, returning only the distances at `sample_voxels` (a compact voxel per skin vertex, or
 // -1): row-major vertices x bones, result[v * bones + b]; kUnreached where unreached or sample < 0.
 std::vector<uint32_t> anatomic_distance_gpu_sampled(VulkanContext& ctx, const DistanceProblem& problem,
-                                                   const std::vector<int32_t>& sample_voxels,
-                                                   GpuDistanceStats* stats = nullptr,
-                                                   const GpuDistanceOptions& options = {});
+                                                    const std::vector<int32_t>& sample_voxels,
+                                                    GpuDistanceStats* stats = nullptr,
+                                                    const GpuDistanceOptions& options = {});
 
 }  // namespace aiw

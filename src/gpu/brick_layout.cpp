@@ -12,7 +12,9 @@ BrickLayout make_brick_layout(const TraversalGraph& g) {
   const glm::ivec3 dims = g.spec.dims;
   L.coarse_dims = (dims + (kBrick - 1)) / kBrick;
   const int64_t ncoarse = int64_t(L.coarse_dims.x) * L.coarse_dims.y * L.coarse_dims.z;
-  auto coarse_index = [&](const glm::ivec3& c) { return c.x + int64_t(L.coarse_dims.x) * (c.y + int64_t(L.coarse_dims.y) * c.z); };
+  auto coarse_index = [&](const glm::ivec3& c) {
+    return c.x + int64_t(L.coarse_dims.x) * (c.y + int64_t(L.coarse_dims.y) * c.z);
+  };
 
   std::vector<int32_t> brick_of(size_t(ncoarse), -1);
   for (int64_t v : g.voxel_of_compact) brick_of[size_t(coarse_index(g.spec.coord(v) / kBrick))] = 0;
@@ -28,7 +30,8 @@ BrickLayout make_brick_layout(const TraversalGraph& g) {
   for (size_t i = 0; i < g.size(); ++i) {
     const glm::ivec3 c = g.spec.coord(g.voxel_of_compact[i]);
     const glm::ivec3 b = c / kBrick, l = c - b * kBrick;
-    const uint32_t slot = uint32_t(brick_of[size_t(coarse_index(b))]) * kBrickVoxels + uint32_t(l.x + kBrick * (l.y + kBrick * l.z));
+    const uint32_t slot =
+        uint32_t(brick_of[size_t(coarse_index(b))]) * kBrickVoxels + uint32_t(l.x + kBrick * (l.y + kBrick * l.z));
     L.slot_of_compact[i] = slot;
     L.slot_class[slot] = g.muscle_class[i];
     L.classes = std::max(L.classes, uint32_t(g.muscle_class[i]) + 1);
@@ -40,8 +43,10 @@ BrickLayout make_brick_layout(const TraversalGraph& g) {
     for (uint32_t v = 0; v < kBrickVoxels; ++v) {
       const uint32_t c = L.slot_class[size_t(b) * kBrickVoxels + v];
       if (c == kNotTraversable) continue;
-      if (first) L.brick_class[b] = c, first = false;
-      else if (L.brick_class[b] != c) L.brick_class[b] = kMixedClasses;
+      if (first)
+        L.brick_class[b] = c, first = false;
+      else if (L.brick_class[b] != c)
+        L.brick_class[b] = kMixedClasses;
     }
   }
 

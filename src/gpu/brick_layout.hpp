@@ -18,13 +18,13 @@ namespace aiw {
 constexpr uint32_t kBrickVoxels = kBrick * kBrick * kBrick;
 
 struct BrickLayout {
-  glm::ivec3 coarse_dims{0};               // bricks per axis: ceil(grid dims / kBrick)
-  uint32_t bricks = 0;                     // bricks holding a traversable voxel
-  std::vector<int32_t> neighbor;           // [brick * 27 + dir]: brick at offset dir, or -1 (see the .glsl)
-  std::vector<uint32_t> slot_class;        // [slot]: muscle class, or kNotTraversable
-  std::vector<uint32_t> brick_class;       // [brick]: the class of all its traversable voxels, or kMixedClasses
-  std::vector<uint32_t> slot_of_compact;   // [compact voxel]: its slot
-  uint32_t classes = 0;                    // 1 + the largest muscle class used
+  glm::ivec3 coarse_dims{0};              // bricks per axis: ceil(grid dims / kBrick)
+  uint32_t bricks = 0;                    // bricks holding a traversable voxel
+  std::vector<int32_t> neighbor;          // [brick * 27 + dir]: brick at offset dir, or -1 (see the .glsl)
+  std::vector<uint32_t> slot_class;       // [slot]: muscle class, or kNotTraversable
+  std::vector<uint32_t> brick_class;      // [brick]: the class of all its traversable voxels, or kMixedClasses
+  std::vector<uint32_t> slot_of_compact;  // [compact voxel]: its slot
+  uint32_t classes = 0;                   // 1 + the largest muscle class used
 };
 
 BrickLayout make_brick_layout(const TraversalGraph& graph);

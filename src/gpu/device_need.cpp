@@ -61,10 +61,14 @@ int largest_fitting(const DeviceInfo& info, const TriMesh& skin, int resolution,
   int r = std::clamp(int(double(resolution) * std::cbrt(double(most) / double(std::max<uint64_t>(1, bricks)))), 8,
                      resolution - 1);
   for (int tries = 0; tries < 12 && bad - good > 1; ++tries) {
-    if (fits(info, bind_device_need(info, skin, r))) good = r;
-    else bad = r;
-    if (good == 0) r = std::max(8, int(r * 0.9));  // still none that fits: go down
-    else r = (good + bad) / 2;
+    if (fits(info, bind_device_need(info, skin, r)))
+      good = r;
+    else
+      bad = r;
+    if (good == 0)
+      r = std::max(8, int(r * 0.9));  // still none that fits: go down
+    else
+      r = (good + bad) / 2;
     if (good == 0 && bad == 8) break;
   }
   return good;
@@ -78,15 +82,15 @@ void check_bind_fits(const VulkanContext& ctx, const TriMesh& skin, int resoluti
   if (fits(info, need)) return;
   const int largest = largest_fitting(info, skin, resolution, need.bricks);
   const GridSpec& g = need.grid;
-  fail(ErrorKind::Device, "resolution " + std::to_string(resolution) + " gives a " + std::to_string(g.dims.x) + "x" +
-                              std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) + " grid for which the GPU needs " +
-                              mib(need.total()) + " on " + info.name + " (voxelizer " + mib(need.voxelizer.total) +
-                              ", anatomic distance about " + mib(need.distance.total) + " for about " +
-                              std::to_string(need.bricks) + " bricks of 4^3 voxels; " + mib(need.binding()) +
-                              " in one binding); the device has " + mib(device_heap(info)) + " and binds " +
-                              mib(info.max_storage_buffer_range) + " at once. The largest resolution that fits is " +
-                              (largest ? std::to_string(largest) : std::string("below 8")) +
-                              "; or bind with --device cpu");
+  fail(ErrorKind::Device,
+       "resolution " + std::to_string(resolution) + " gives a " + std::to_string(g.dims.x) + "x" +
+           std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) + " grid for which the GPU needs " +
+           mib(need.total()) + " on " + info.name + " (voxelizer " + mib(need.voxelizer.total) +
+           ", anatomic distance about " + mib(need.distance.total) + " for about " + std::to_string(need.bricks) +
+           " bricks of 4^3 voxels; " + mib(need.binding()) + " in one binding); the device has " +
+           mib(device_heap(info)) + " and binds " + mib(info.max_storage_buffer_range) +
+           " at once. The largest resolution that fits is " +
+           (largest ? std::to_string(largest) : std::string("below 8")) + "; or bind with --device cpu");
 }
 
 }  // namespace aiw

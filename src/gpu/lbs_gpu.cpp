@@ -97,8 +97,7 @@ SkinnedPositionsNormals skin_positions_normals_gpu(VulkanContext& ctx, const std
                                                    const std::vector<glm::vec3>& rest_normals,
                                                    const std::vector<std::array<uint16_t, kMaxInfluences>>& joints,
                                                    const std::vector<std::array<float, kMaxInfluences>>& weights,
-                                                   const std::vector<glm::dmat4>& skin_matrix,
-                                                   LbsGpuStats* stats) {
+                                                   const std::vector<glm::dmat4>& skin_matrix, LbsGpuStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   const LbsGpuBuffers b =
       skin_positions_normals_gpu_buffers(ctx, rest, rest_normals, joints, weights, skin_matrix, stats);

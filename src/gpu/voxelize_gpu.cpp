@@ -236,8 +236,10 @@ AxisTriangles prepare_axis(const GridSpec& grid, const std::vector<LatticeTriang
       area = -area;
     }
     AxisTriangles::Range r;
-    centre_range(std::min({p[0][0], p[1][0], p[2][0]}), std::max({p[0][0], p[1][0], p[2][0]}), grid.dims[u], r.lo_u, r.hi_u);
-    centre_range(std::min({p[0][1], p[1][1], p[2][1]}), std::max({p[0][1], p[1][1], p[2][1]}), grid.dims[w], r.lo_w, r.hi_w);
+    centre_range(std::min({p[0][0], p[1][0], p[2][0]}), std::max({p[0][0], p[1][0], p[2][0]}), grid.dims[u], r.lo_u,
+                 r.hi_u);
+    centre_range(std::min({p[0][1], p[1][1], p[2][1]}), std::max({p[0][1], p[1][1], p[2][1]}), grid.dims[w], r.lo_w,
+                 r.hi_w);
     if (r.lo_u > r.hi_u || r.lo_w > r.hi_w) continue;
     const int64_t h_lo = std::min({h[0], h[1], h[2]}), h_hi = std::max({h[0], h[1], h[2]});
     const int64_t k0 = floor_div(h_lo, W);
@@ -258,8 +260,9 @@ template <class T>
 Buffer upload_words(VulkanContext& ctx, const std::vector<T>& words, const std::string& name, uint64_t& bytes_held) {
   const uint64_t bytes = std::max<uint64_t>(16, words.size() * sizeof(T));
   if (bytes > ctx.info().max_storage_buffer_range)
-    fail(ErrorKind::Device, "the GPU voxelizer's " + name + " need " + mib(bytes) + ", more than the device binds at once (" +
-                                mib(ctx.info().max_storage_buffer_range) + "); the mesh has too many triangles for it: "
+    fail(ErrorKind::Device, "the GPU voxelizer's " + name + " need " + mib(bytes) +
+                                ", more than the device binds at once (" + mib(ctx.info().max_storage_buffer_range) +
+                                "); the mesh has too many triangles for it: "
                                 "voxelize on the CPU");
   Buffer b(ctx, bytes, MemoryUse::DeviceLocal, name);
   b.upload(words);
@@ -366,7 +369,8 @@ struct SlabVoxelizer {
     const WorkList::Group& g = list.groups[group];
     for (size_t i = g.first; i < g.end; ++i) {
       const WorkList::Batch& b = list.batches[i];
-      const CrossingPush push{b.begin, b.count, uint32_t(b.items), a, mode, grid.dims[a], z0, z1, grid.dims.x, grid.dims.y};
+      const CrossingPush push{b.begin, b.count, uint32_t(b.items), a,          mode, grid.dims[a],
+                              z0,      z1,      grid.dims.x,       grid.dims.y};
       rec.dispatch(*crossings, {entries, axis_records[a], delta_range, total_range}, push, b.items);
       rec.barrier();
       ++st.dispatches;
@@ -388,7 +392,8 @@ struct SlabVoxelizer {
     zero(rec, z_total, z_total.size());
     zero(rec, z_carry, z_carry.size());
     rec.barrier();
-    crossing_batches(rec, work.z_totals, 0, z_total_entries, 2, 2, 0, grid.dims.z, BufferRange(delta), BufferRange(z_total));
+    crossing_batches(rec, work.z_totals, 0, z_total_entries, 2, 2, 0, grid.dims.z, BufferRange(delta),
+                     BufferRange(z_total));
   }
 
   // Records slab s: boundary, the three axes' crossings and sweeps, classification into `masks`.
@@ -418,8 +423,9 @@ struct SlabVoxelizer {
     }
     const glm::ivec3 cells = (glm::ivec3(grid.dims.x, grid.dims.y, depth) + (kVoxelBrick - 1)) / kVoxelBrick;
     const uint64_t n = cells_of(depth);
-    rec.dispatch(*classify, {BufferRange(bits, 0, (voxels + 31) / 32 * 4), BufferRange(votes, 0, (voxels + 15) / 16 * 4),
-                             BufferRange(masks, 0, n * 16)},
+    rec.dispatch(*classify,
+                 {BufferRange(bits, 0, (voxels + 31) / 32 * 4), BufferRange(votes, 0, (voxels + 15) / 16 * 4),
+                  BufferRange(masks, 0, n * 16)},
                  ClassifyPush{uint32_t(n), cells.x, cells.y, grid.dims.x, grid.dims.y, depth}, n);
     ++st.dispatches;
   }
@@ -431,7 +437,8 @@ struct SlabVoxelizer {
     const std::vector<uint32_t> m = masks.download_vector<uint32_t>(size_t(n) * 4);
     const int64_t first_cell = int64_t(work.z0[s] / kVoxelBrick) * out.cells.x * out.cells.y;
     for (uint64_t c = 0; c < n; ++c) {
-      const uint64_t bnd = m[4 * c] | (uint64_t(m[4 * c + 1]) << 32), inr = m[4 * c + 2] | (uint64_t(m[4 * c + 3]) << 32);
+      const uint64_t bnd = m[4 * c] | (uint64_t(m[4 * c + 1]) << 32),
+                     inr = m[4 * c + 2] | (uint64_t(m[4 * c + 3]) << 32);
       out.append(first_cell + int64_t(c), bnd, inr);
     }
   }
@@ -444,15 +451,20 @@ VoxelBricks voxelize_lattice(VulkanContext& ctx, const GridSpec& grid, const std
   check_lattice_bounds(grid, tris);
   for (const LatticeTriangle& t : tris)
     for (int i = 0; i < 3; ++i)
-      if (std::max({t.v[0][i], t.v[1][i], t.v[2][i]}) - std::min({t.v[0][i], t.v[1][i], t.v[2][i]}) > kMaxTriangleExtent)
-        fail(ErrorKind::Internal, "GPU voxelizer: a triangle is larger than kMaxTriangleExtent; snap it with snap_triangles");
+      if (std::max({t.v[0][i], t.v[1][i], t.v[2][i]}) - std::min({t.v[0][i], t.v[1][i], t.v[2][i]}) >
+          kMaxTriangleExtent)
+        fail(ErrorKind::Internal,
+             "GPU voxelizer: a triangle is larger than kMaxTriangleExtent; snap it with snap_triangles");
   st.triangles = uint32_t(tris.size());
   const VoxelizerNeed need = voxelizer_need(grid, ctx.info().max_storage_buffer_range, tuning.slab_voxels);
   if (need.binding > ctx.info().max_storage_buffer_range)
     fail(ErrorKind::Device, "a voxel grid of " + std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) + "x" +
-                                std::to_string(grid.dims.z) + " is too large for the GPU voxelizer on this device (one "
-                                "brick layer needs " + mib(need.binding) + " in one binding, the device binds " +
-                                mib(ctx.info().max_storage_buffer_range) + "); lower the resolution or voxelize on the CPU");
+                                std::to_string(grid.dims.z) +
+                                " is too large for the GPU voxelizer on this device (one "
+                                "brick layer needs " +
+                                mib(need.binding) + " in one binding, the device binds " +
+                                mib(ctx.info().max_storage_buffer_range) +
+                                "); lower the resolution or voxelize on the CPU");
 
   const BoundaryTriangles bt = prepare_boundary(grid, tris);
   const AxisTriangles at[3] = {prepare_axis(grid, tris, 0), prepare_axis(grid, tris, 1), prepare_axis(grid, tris, 2)};
@@ -487,7 +499,8 @@ VoxelizerNeed voxelizer_need(const GridSpec& g, uint64_t max_binding, uint64_t s
   const uint64_t voxels = layer * n.slab_depth, columns = uint64_t(std::max(g.dims.x, g.dims.y)) * n.slab_depth;
   n.binding = std::max(voxels * 4, layer * 4);
   // boundary bits + votes (3 bits), deltas (32), brick masks (2), column totals, the z columns
-  n.total = (voxels + 31) / 32 * 4 + (voxels + 15) / 16 * 4 + voxels * 4 + voxels / 4 + 16 + columns * 4 + 2 * layer * 4;
+  n.total =
+      (voxels + 31) / 32 * 4 + (voxels + 15) / 16 * 4 + voxels * 4 + voxels / 4 + 16 + columns * 4 + 2 * layer * 4;
   return n;
 }
 

@@ -62,22 +62,23 @@
 namespace aiw {
 
 struct GpuVoxelizeStats {
-  uint32_t triangles = 0;          // snapped triangles (after splitting)
-  uint64_t boundary_columns = 0;   // (triangle, column) invocations of the boundary kernel, all slabs
-  uint64_t crossing_columns = 0;   // (triangle, column) invocations of the crossing kernel, all axes and slabs
-  uint32_t slabs = 0;              // slabs of brick layers along z
-  uint32_t slab_depth = 0;         // voxels along z per slab (the last may be thinner)
+  uint32_t triangles = 0;         // snapped triangles (after splitting)
+  uint64_t boundary_columns = 0;  // (triangle, column) invocations of the boundary kernel, all slabs
+  uint64_t crossing_columns = 0;  // (triangle, column) invocations of the crossing kernel, all axes and slabs
+  uint32_t slabs = 0;             // slabs of brick layers along z
+  uint32_t slab_depth = 0;        // voxels along z per slab (the last may be thinner)
   uint32_t dispatches = 0;
-  uint64_t device_bytes = 0;       // device memory of the call's buffers (held at once)
-  double device_ms = 0;            // GPU time of the submissions (timestamps; 0 without them)
-  double wall_ms = 0;              // the whole call: snapping, preparation, uploads, kernels, read-back
-  std::string summary() const;     // one line
+  uint64_t device_bytes = 0;    // device memory of the call's buffers (held at once)
+  double device_ms = 0;         // GPU time of the submissions (timestamps; 0 without them)
+  double wall_ms = 0;           // the whole call: snapping, preparation, uploads, kernels, read-back
+  std::string summary() const;  // one line
 };
 
 // Same result as voxelize_skin_bricks, bit for bit, computed on the Vulkan device. `progress`, when
 // given, is called with the fraction of slabs done.
 VoxelBricks voxelize_skin_bricks_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& skin,
-                                     GpuVoxelizeStats* stats = nullptr, const std::function<void(double)>& progress = {});
+                                     GpuVoxelizeStats* stats = nullptr,
+                                     const std::function<void(double)>& progress = {});
 // Same result as voxelize_skin (one class per grid voxel; small grids and tests).
 std::vector<VoxelClass> voxelize_skin_gpu(VulkanContext& ctx, const GridSpec& grid, const TriMesh& skin,
                                           GpuVoxelizeStats* stats = nullptr);

@@ -7,9 +7,9 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "cpu/anatomic_distance.hpp"
+#include "shaders/registry.hpp"
 #include "vk/vk_buffer.hpp"
 #include "vk/vk_pipeline.hpp"
-#include "shaders/registry.hpp"
 
 namespace aiw {
 namespace {
@@ -42,8 +42,8 @@ std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const 
   dist.upload(distances);
   offs.upload(offsets);
   const ComputePipeline& pipe = ctx.pipeline(shaders::weights_topk(), 3, sizeof(Push));
-  Push push{o.alpha, o.prune, kMinWeightDistance, double(kDistanceUnits), uint32_t(nv), uint32_t(bones),
-            uint32_t(o.max_influences), 0};
+  Push push{o.alpha,      o.prune,         kMinWeightDistance,         double(kDistanceUnits),
+            uint32_t(nv), uint32_t(bones), uint32_t(o.max_influences), 0};
   CommandRecorder rec(ctx);
   rec.timestamp();
   rec.dispatch(pipe, {dist, offs, result}, push, nv);

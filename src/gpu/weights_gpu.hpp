@@ -21,7 +21,6 @@ struct GpuWeightsStats {
 // has no 64-bit floats.
 std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
                                                       const std::vector<double>& offsets, int bones,
-                                                      const WeightOptions& options,
-                                                      GpuWeightsStats* stats = nullptr);
+                                                      const WeightOptions& options, GpuWeightsStats* stats = nullptr);
 
 }  // namespace aiw

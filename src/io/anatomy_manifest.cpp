@@ -60,8 +60,8 @@ std::string fmt_vec(const glm::dvec3& v) {
 
 // Everything the parser needs to report an error in the manifest's own terms.
 struct Context {
-  std::string file;  // manifest path, as given
-  fs::path dir;      // its folder: mesh paths are relative to it
+  std::string file;                     // manifest path, as given
+  fs::path dir;                         // its folder: mesh paths are relative to it
   const AnatomyFiles* files = nullptr;  // set: the manifest's text and meshes come from memory, no file is opened
 
   [[noreturn]] void error(const std::string& where, const std::string& what) const {
@@ -237,7 +237,9 @@ struct KeepClause {
     std::ostringstream s;
     s << "xyz"[axis];
     if (std::isfinite(min)) s << " >= " << min;
-    if (std::isfinite(min) && std::isfinite(max)) s << " and " << "xyz"[axis];
+    if (std::isfinite(min) && std::isfinite(max))
+      s << " and "
+        << "xyz"[axis];
     if (std::isfinite(max)) s << " <= " << max;
     return s.str();
   }
@@ -249,16 +251,19 @@ std::vector<KeepClause> parse_keep(const Context& ctx, const json& v, const std:
   for (size_t i = 0; i < list.size(); ++i) {
     const json& c = list[i];
     const std::string w = v.is_array() ? where + ".keep[" + std::to_string(i) + "]" : where + ".keep";
-    if (!c.is_object())
-      ctx.error(w, "must be an object like {\"axis\": \"x\", \"max\": 0}, not " + type_name(c));
+    if (!c.is_object()) ctx.error(w, "must be an object like {\"axis\": \"x\", \"max\": 0}, not " + type_name(c));
     ctx.check_keys(c, {"axis", "min", "max"}, w);
     KeepClause k;
-    const std::string axis = ctx.string_value(
-        ctx.require(c, "axis", w, "say which coordinate to clip: \"x\", \"y\" or \"z\""), w + ".axis");
-    if (axis == "x" || axis == "X") k.axis = 0;
-    else if (axis == "y" || axis == "Y") k.axis = 1;
-    else if (axis == "z" || axis == "Z") k.axis = 2;
-    else ctx.error(w + ".axis", "unknown axis " + quote(axis) + "; use \"x\", \"y\" or \"z\"");
+    const std::string axis =
+        ctx.string_value(ctx.require(c, "axis", w, "say which coordinate to clip: \"x\", \"y\" or \"z\""), w + ".axis");
+    if (axis == "x" || axis == "X")
+      k.axis = 0;
+    else if (axis == "y" || axis == "Y")
+      k.axis = 1;
+    else if (axis == "z" || axis == "Z")
+      k.axis = 2;
+    else
+      ctx.error(w + ".axis", "unknown axis " + quote(axis) + "; use \"x\", \"y\" or \"z\"");
     if (!c.contains("min") && !c.contains("max"))
       ctx.error(w, "needs \"min\", \"max\" or both (in the units of the anatomy files)");
     if (c.contains("min")) k.min = ctx.number_value(c["min"], w + ".min");
@@ -321,7 +326,8 @@ AccessorView accessor_view(const Context& ctx, const tinygltf::Model& model, int
   if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
     ctx.error(pw, what + " accessor " + std::to_string(index) + " does not exist; the glTF is malformed");
   const tinygltf::Accessor& acc = model.accessors[index];
-  if (acc.sparse.isSparse) ctx.error(pw, what + " accessor is sparse, which is not supported; export without sparse accessors");
+  if (acc.sparse.isSparse)
+    ctx.error(pw, what + " accessor is sparse, which is not supported; export without sparse accessors");
   if (acc.bufferView < 0 || static_cast<size_t>(acc.bufferView) >= model.bufferViews.size())
     ctx.error(pw, what + " accessor has no buffer view; export the mesh with its data");
   const tinygltf::BufferView& bv = model.bufferViews[acc.bufferView];
@@ -355,12 +361,18 @@ std::vector<uint32_t> primitive_indices(const Context& ctx, const tinygltf::Mode
     uint32_t v = 0;
     switch (iacc.componentType) {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *e; break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, e, 2); v = s; break; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t s;
+        std::memcpy(&s, e, 2);
+        v = s;
+        break;
+      }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&v, e, 4); break;
       default: ctx.error(pw, "indices are not unsigned byte, short or int; the glTF is malformed");
     }
     if (v >= vertices)
-      ctx.error(pw, "index " + std::to_string(v) + " is past the " + std::to_string(vertices) + " vertices; the glTF is corrupt");
+      ctx.error(pw, "index " + std::to_string(v) + " is past the " + std::to_string(vertices) +
+                        " vertices; the glTF is corrupt");
     idx.push_back(v);
   }
   return idx;
@@ -368,7 +380,9 @@ std::vector<uint32_t> primitive_indices(const Context& ctx, const tinygltf::Mode
 
 // Triangles of a list, strip or fan of indices, offset by `base`, appended to `out`.
 void add_triangles(int mode, const std::vector<uint32_t>& idx, uint32_t base, TriMesh& out) {
-  const auto add = [&](uint32_t a, uint32_t b, uint32_t c) { out.triangles.emplace_back(base + a, base + b, base + c); };
+  const auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+    out.triangles.emplace_back(base + a, base + b, base + c);
+  };
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
@@ -380,10 +394,11 @@ void add_triangles(int mode, const std::vector<uint32_t>& idx, uint32_t base, Tr
 }
 
 // The POSITIONs and triangles of a glTF mesh, as stored (no node transform).
-TriMesh gltf_mesh_triangles(const Context& ctx, const tinygltf::Model& model, int mesh_index,
-                            const std::string& where, std::vector<std::string>& warnings) {
+TriMesh gltf_mesh_triangles(const Context& ctx, const tinygltf::Model& model, int mesh_index, const std::string& where,
+                            std::vector<std::string>& warnings) {
   const tinygltf::Mesh& mesh = model.meshes[mesh_index];
-  const std::string mesh_name = "mesh " + std::to_string(mesh_index) + (mesh.name.empty() ? "" : " " + quote(mesh.name));
+  const std::string mesh_name =
+      "mesh " + std::to_string(mesh_index) + (mesh.name.empty() ? "" : " " + quote(mesh.name));
   TriMesh out;
   for (size_t p = 0; p < mesh.primitives.size(); ++p) {
     const tinygltf::Primitive& prim = mesh.primitives[p];
@@ -425,7 +440,7 @@ struct Loader {
 
   Context ctx;
   const GltfDocument& doc;
-  double obj_scale = 1.0;        // metres_per_unit(units) / metres_per_unit(skin_units)
+  double obj_scale = 1.0;  // metres_per_unit(units) / metres_per_unit(skin_units)
   glm::dmat4 transform{1.0};
   bool have_units = false;
   std::map<std::string, TriMesh> obj_cache;  // by resolved path
@@ -503,7 +518,8 @@ struct Loader {
     if (fs::path(written).is_absolute() || key.rfind("..", 0) == 0 || file == ctx.files->meshes.end()) {
       std::string names;
       for (const auto& [name, text] : ctx.files->meshes) names += (names.empty() ? "" : ", ") + quote(name);
-      ctx.error(where, "mesh file " + quote(written) + " was not uploaded with the manifest; upload it as a part named " +
+      ctx.error(where, "mesh file " + quote(written) +
+                           " was not uploaded with the manifest; upload it as a part named " +
                            "by its path relative to the manifest (uploaded: " + (names.empty() ? "none" : names) + ")");
     }
     try {
@@ -543,7 +559,8 @@ struct Loader {
       const auto inside = [&](size_t t) {
         const glm::uvec3 tri = from_obj.triangles[t];
         const glm::dvec3 c = (glm::dvec3(from_obj.positions[tri.x]) + glm::dvec3(from_obj.positions[tri.y]) +
-                              glm::dvec3(from_obj.positions[tri.z])) / 3.0;
+                              glm::dvec3(from_obj.positions[tri.z])) /
+                             3.0;
         for (const auto& k : m.keep)
           if (!(c[k.axis] >= k.min && c[k.axis] <= k.max)) return false;
         return true;
@@ -553,8 +570,8 @@ struct Loader {
       std::string clip;
       for (const auto& k : m.keep) clip += (clip.empty() ? "" : ", ") + k.text();
       if (from_obj.triangles.empty())
-        ctx.error(where, "no triangle is left after \"keep\" (" + clip + "); the meshes span " + fmt_vec(lo) +
-                             " to " + fmt_vec(hi) + " in the units of the files; adjust the clip");
+        ctx.error(where, "no triangle is left after \"keep\" (" + clip + "); the meshes span " + fmt_vec(lo) + " to " +
+                             fmt_vec(hi) + " in the units of the files; adjust the clip");
       parts.back() += " (keep " + clip + ")";
     }
     transform_mesh(from_obj, transform * glm::dmat4(glm::dmat3(obj_scale)));
@@ -616,7 +633,8 @@ void resolve_joint(Loader& L, AnatomyBone& bone, int skin_filter, const std::str
   bone.joint_index = hits[0].second;
   if (hits.size() > 1) {
     std::string list;
-    for (const auto& [s, j] : hits) list += (list.empty() ? "" : ", ") + std::string("skin ") + std::to_string(s) + " joint " + std::to_string(j);
+    for (const auto& [s, j] : hits)
+      list += (list.empty() ? "" : ", ") + std::string("skin ") + std::to_string(s) + " joint " + std::to_string(j);
     L.warnings.push_back(L.ctx.file + ": " + where + ": joint " + quote(bone.joint) + " occurs more than once (" +
                          list + "); using skin " + std::to_string(bone.skin) + " joint " +
                          std::to_string(bone.joint_index) + " (add \"skin\": <index> to choose the skin)");
@@ -628,7 +646,8 @@ int parse_skin_filter(Loader& L, const json& v, const std::string& where) {
   if (v.is_number_integer()) {
     const long long s = v.get<long long>();
     if (s < 0 || static_cast<size_t>(s) >= skins.size())
-      L.ctx.error(where, "skin " + std::to_string(s) + " does not exist (the glTF has " + std::to_string(skins.size()) + ")");
+      L.ctx.error(where,
+                  "skin " + std::to_string(s) + " does not exist (the glTF has " + std::to_string(skins.size()) + ")");
     return static_cast<int>(s);
   }
   if (v.is_string()) {
@@ -679,8 +698,10 @@ void apply_beta_preset(Loader& L, const json& v, const BetaNames& names, Anatomy
   std::vector<int> muscle_map;
   for (const auto& m : preset->muscles) {
     muscle_map.push_back(names.muscle(m));
-    if (muscle_map.back() < 0) absent_muscles.push_back(m);
-    else covered[muscle_map.back()] = 1;
+    if (muscle_map.back() < 0)
+      absent_muscles.push_back(m);
+    else
+      covered[muscle_map.back()] = 1;
   }
   for (size_t pb = 0; pb < preset->bones.size(); ++pb) {
     const int b = names.bone(preset->bones[pb]);
@@ -695,7 +716,8 @@ void apply_beta_preset(Loader& L, const json& v, const BetaNames& names, Anatomy
     std::string what;
     if (!absent_bones.empty()) what = "bones " + join_names(absent_bones, 100);
     if (!absent_muscles.empty()) what += (what.empty() ? "" : "; ") + ("muscles " + join_names(absent_muscles, 100));
-    L.warnings.push_back(ctx.file + ": beta.preset " + quote(preset->name) + ": not in the manifest, so ignored: " + what);
+    L.warnings.push_back(ctx.file + ": beta.preset " + quote(preset->name) +
+                         ": not in the manifest, so ignored: " + what);
   }
 }
 
@@ -710,18 +732,20 @@ void apply_beta_values(const Context& ctx, const json& values, const BetaNames& 
     const int b = names.bone(bone_name);
     if (b < 0) {
       const bool is_muscle = names.muscle(bone_name) >= 0;
-      ctx.error(bw, quote(bone_name) + " is not a bone of this manifest" +
-                        (is_muscle ? " (it is a muscle: beta.values is keyed bone first, {\"<bone>\": {\"<muscle>\": β}})" : "") +
-                        "; bones: " + join_names(names.bone_names, 100));
+      ctx.error(
+          bw,
+          quote(bone_name) + " is not a bone of this manifest" +
+              (is_muscle ? " (it is a muscle: beta.values is keyed bone first, {\"<bone>\": {\"<muscle>\": β}})" : "") +
+              "; bones: " + join_names(names.bone_names, 100));
     }
-    if (!row.is_object())
-      ctx.error(bw, "must be an object {\"<muscle>\": β, ...}, not " + type_name(row));
+    if (!row.is_object()) ctx.error(bw, "must be an object {\"<muscle>\": β, ...}, not " + type_name(row));
     for (const auto& [muscle_name, beta] : row.items()) {
       if (!muscle_name.empty() && muscle_name[0] == '_') continue;
       const std::string mw = bw + " " + quote(muscle_name);
       const int m = names.muscle(muscle_name);
       if (m < 0)
-        ctx.error(mw, quote(muscle_name) + " is not a muscle of this manifest; muscles: " + join_names(names.muscle_names, 100));
+        ctx.error(mw, quote(muscle_name) +
+                          " is not a muscle of this manifest; muscles: " + join_names(names.muscle_names, 100));
       if (!beta.is_number())
         ctx.error(mw, "β must be a number >= 0, not " + type_name(beta) + "; write it without quotes, e.g. 1.0");
       const double d = beta.get<double>();
@@ -746,7 +770,8 @@ void parse_beta(Loader& L, const json& v, Anatomy& a) {
     for (size_t m = 0; m < a.muscles.size(); ++m)
       if (!muscle_covered[m]) uncovered.push_back(a.muscles[m].name);
     if (!uncovered.empty())
-      L.warnings.push_back(ctx.file + ": beta: muscles in neither the preset nor beta.values, so β = 0 for every bone: " +
+      L.warnings.push_back(ctx.file +
+                           ": beta: muscles in neither the preset nor beta.values, so β = 0 for every bone: " +
                            join_names(uncovered, 100));
   }
 }
@@ -773,7 +798,8 @@ json parse_json_file(const Context& ctx) {
     std::string what = e.what();
     if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
       what = what.substr(p + 2);
-    fail(ErrorKind::Input, ctx.file + ": not valid JSON: " + what + "; fix the syntax (// and /* */ comments are allowed)");
+    fail(ErrorKind::Input,
+         ctx.file + ": not valid JSON: " + what + "; fix the syntax (// and /* */ comments are allowed)");
   } catch (const json::exception& e) {
     // e.g. out_of_range 406 "number overflow parsing '1e999'"
     std::string what = e.what();
@@ -791,8 +817,9 @@ struct EntryNames {
     if (key.empty()) ctx.error(where, "the name must contain a letter or digit");
     const auto [it, fresh] = owner.emplace(key, where);
     if (!fresh)
-      ctx.error(where, "the name is also used by " + it->second +
-                           " (names are compared ignoring case, spaces, '_', '-', '(' and ')'); give each entry its own name");
+      ctx.error(where,
+                "the name is also used by " + it->second +
+                    " (names are compared ignoring case, spaces, '_', '-', '(' and ')'); give each entry its own name");
   }
   std::string of(const json& e, const std::string& label) const {
     return ctx.string_value(ctx.require(e, "name", label, "give the entry a \"name\""), label + ".name");
@@ -912,9 +939,11 @@ Anatomy load_anatomy_context(const Context& context, const GltfDocument& doc) {
   parse_bones(L, root, names, a);
   parse_muscles(L, root, names, a);
   a.beta.assign(a.bones.size(), std::vector<double>(a.muscles.size(), 0.0));
-  if (root.contains("beta")) parse_beta(L, root["beta"], a);
+  if (root.contains("beta"))
+    parse_beta(L, root["beta"], a);
   else if (!a.muscles.empty())
-    L.warnings.push_back(ctx.file + ": there is no \"beta\", so every β is 0 and the muscles change nothing; "
+    L.warnings.push_back(ctx.file +
+                         ": there is no \"beta\", so every β is 0 and the muscles change nothing; "
                          "add \"beta\": {\"preset\": \"seed-table-1\"} or explicit values");
   warn_far_meshes(L, doc, a);
   a.warnings = std::move(L.warnings);

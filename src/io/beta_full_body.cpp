@@ -14,10 +14,9 @@ std::string capitalised(std::string s) {
 }  // namespace
 
 const std::vector<std::string>& full_body_bones() {
-  static const std::vector<std::string> b = {"head",   "jaw",     "neck",    "thorax", "lumbar spine",
-                                             "pelvis", "clavicle", "scapula", "shoulder girdle", "humerus",
-                                             "forearm", "hand",   "fingers", "femur",  "patella",
-                                             "shank",  "foot",    "toes"};
+  static const std::vector<std::string> b = {
+      "head",    "jaw",     "neck", "thorax",  "lumbar spine", "pelvis",  "clavicle", "scapula", "shoulder girdle",
+      "humerus", "forearm", "hand", "fingers", "femur",        "patella", "shank",    "foot",    "toes"};
   return b;
 }
 
@@ -27,14 +26,18 @@ bool full_body_bone_is_midline(const std::string& t) {
 
 const std::vector<FullBodyRow>& full_body_rows() {
   const std::map<std::string, double> girdle = {{"clavicle", 1}, {"scapula", 1}, {"shoulder girdle", 1}};
-  const std::map<std::string, double> arm_muscle = {{"clavicle", 1}, {"scapula", 1}, {"shoulder girdle", 1}, {"forearm", 1}};
+  const std::map<std::string, double> arm_muscle = {
+      {"clavicle", 1}, {"scapula", 1}, {"shoulder girdle", 1}, {"forearm", 1}};
   const std::map<std::string, double> trunk_arm = {{"scapula", 1}, {"shoulder girdle", 1}, {"humerus", 1}};
   const std::map<std::string, double> thigh = {{"pelvis", 1}, {"lumbar spine", 1}, {"shank", 1}, {"patella", 1}};
   const std::map<std::string, double> calf = {{"femur", 1}, {"foot", 1}, {"toes", 1}};
   const std::map<std::string, double> glute = {{"lumbar spine", 1}, {"thorax", 1}, {"shank", 1}};
   const std::map<std::string, double> neck = {{"thorax", 1}, {"clavicle", 1}, {"scapula", 1}, {"shoulder girdle", 1}};
-  const char* elbow = "the upper arm's muscles belong to the humerus: the girdle's weight stays above them (Table 1) and the "
-                      "forearm's below the elbow";
+  const char* elbow =
+      "the upper arm's muscles belong to the humerus: the girdle's weight stays above them (Table 1) and the "
+      "forearm's below the elbow";
+  // One row per muscle, as in the table of docs/anatomy-fit.md (kept so by hand):
+  // clang-format off
   static const std::vector<FullBodyRow> rows = {
       {"deltoid", girdle, "Table 1", "the three deltoid heads of Table 1 (one mesh here): the shoulder cap follows the humerus"},
       {"trapezius", [&] { auto m = trunk_arm; m["head"] = 1; return m; }(), "Table 1 + this project",
@@ -74,6 +77,7 @@ const std::vector<FullBodyRow>& full_body_rows() {
       {"fibularis", calf, "this project", "knee and ankle: the outside of the calf follows the shank"},
       {"deep posterior leg muscles", calf, "this project", "knee and ankle: as the gastrocnemius"},
   };
+  // clang-format on
   return rows;
 }
 
@@ -85,8 +89,10 @@ BetaPreset make_full_body_preset() {
       "neck, trunk, hip, thigh, knee and calf; both sides";
   std::vector<std::pair<std::string, char>> columns;  // (title, side: 'M', 'R', 'L')
   for (const auto& b : full_body_bones()) {
-    if (full_body_bone_is_midline(b)) columns.emplace_back(b, 'M');
-    else columns.emplace_back(b, 'R'), columns.emplace_back(b, 'L');
+    if (full_body_bone_is_midline(b))
+      columns.emplace_back(b, 'M');
+    else
+      columns.emplace_back(b, 'R'), columns.emplace_back(b, 'L');
   }
   for (const auto& [b, side] : columns)
     p.bones.push_back(side == 'M' ? capitalised(b) : std::string(side == 'R' ? "Right " : "Left ") + b);

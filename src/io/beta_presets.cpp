@@ -13,7 +13,8 @@ namespace {
 // The seed's table heads four bones (Thorax, Clavicle, Scapula, Humerus) but prints three values
 // per row. The text fixes the order ("the parameter between the lateral deltoid and the scapula is
 // set to 1", and that row reads 1 1 0), so the printed columns are Clavicle, Scapula, Humerus.
-// THORAX IS NOT PRINTED IN THE SEED: it is shipped here as 0 for every muscle (docs/method.md, "Table 1 as printed, and how to read it").
+// THORAX IS NOT PRINTED IN THE SEED: it is shipped here as 0 for every muscle (docs/method.md, "Table 1 as printed, and
+// how to read it").
 BetaPreset make_seed_table_1() {
   BetaPreset p;
   p.name = "seed-table-1";

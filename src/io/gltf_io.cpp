@@ -54,8 +54,8 @@ void check_glb_header(const std::string& path, const std::vector<unsigned char>&
                 std::to_string(bytes.size()) + "; download or export it again");
   uint32_t declared = read_u32_le(bytes.data() + 8);
   if (declared > bytes.size())
-    input_error(path + " is truncated: its header says " + std::to_string(declared) +
-                " bytes but the file has " + std::to_string(bytes.size()) + "; download or export it again");
+    input_error(path + " is truncated: its header says " + std::to_string(declared) + " bytes but the file has " +
+                std::to_string(bytes.size()) + "; download or export it again");
 }
 
 // tinygltf copies "extras" and "extensions" into its own values recursively, one stack frame per level, so
@@ -69,8 +69,10 @@ void check_json_depth(const std::string& path, const unsigned char* json, size_t
   for (size_t i = 0; i < size; ++i) {
     const unsigned char c = json[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -161,8 +163,7 @@ tinygltf::Model parse_model(const std::string& path, const std::vector<unsigned 
 // save_gltf renumbers: refuse them up front with something to do.
 void check_extensions(const std::string& path, const tinygltf::Model& model) {
   for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"}) {
-    bool used = std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), ext) !=
-                model.extensionsUsed.end();
+    bool used = std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), ext) != model.extensionsUsed.end();
     if (used)
       input_error(path + " uses " + ext + ", which aiw does not read: decompress it first (for example " +
                   "`gltf-transform copy IN OUT` writes it uncompressed)");
@@ -240,8 +241,8 @@ ElementLayout element_layout(const tinygltf::Accessor& accessor, const std::stri
   if (layout.component_size <= 0 || accessor.componentType == TINYGLTF_COMPONENT_TYPE_DOUBLE)
     input_error(label + " has an invalid componentType " + std::to_string(accessor.componentType));
   if (layout.components <= 0) input_error(label + " has an invalid type " + std::to_string(accessor.type));
-  bool matrix = accessor.type == TINYGLTF_TYPE_MAT2 || accessor.type == TINYGLTF_TYPE_MAT3 ||
-                accessor.type == TINYGLTF_TYPE_MAT4;
+  bool matrix =
+      accessor.type == TINYGLTF_TYPE_MAT2 || accessor.type == TINYGLTF_TYPE_MAT3 || accessor.type == TINYGLTF_TYPE_MAT4;
   if (matrix && accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
     input_error(label + " is a matrix of integers, which aiw does not read; only float matrices are supported");
   return layout;
@@ -249,9 +250,8 @@ ElementLayout element_layout(const tinygltf::Accessor& accessor, const std::stri
 
 // Checks that `count` elements of `element_size` bytes, `stride` apart, starting at `offset`, fit in
 // buffer view `view_index`, and returns a pointer to the first one.
-const unsigned char* checked_view_data(const tinygltf::Model& model, int view_index, size_t offset,
-                                       size_t count, size_t stride, size_t element_size,
-                                       const std::string& label) {
+const unsigned char* checked_view_data(const tinygltf::Model& model, int view_index, size_t offset, size_t count,
+                                       size_t stride, size_t element_size, const std::string& label) {
   if (view_index < 0 || size_t(view_index) >= model.bufferViews.size())
     input_error(label + " refers to buffer view " + std::to_string(view_index) + ", which does not exist");
   const tinygltf::BufferView& view = model.bufferViews[view_index];
@@ -289,9 +289,9 @@ void apply_sparse(const tinygltf::Model& model, const tinygltf::Accessor& access
   size_t index_size = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(index_type)));
   const unsigned char* indices = checked_view_data(model, sparse.indices.bufferView, size_t(sparse.indices.byteOffset),
                                                    n, index_size, index_size, label + " (sparse indices)");
-  const unsigned char* values = checked_view_data(model, sparse.values.bufferView, size_t(sparse.values.byteOffset),
-                                                  n, layout.element_size(), layout.element_size(),
-                                                  label + " (sparse values)");
+  const unsigned char* values =
+      checked_view_data(model, sparse.values.bufferView, size_t(sparse.values.byteOffset), n, layout.element_size(),
+                        layout.element_size(), label + " (sparse values)");
   std::vector<double> row(size_t(layout.components));
   for (size_t i = 0; i < n; ++i) {
     auto target = size_t(read_component(indices + i * index_size, index_type, false));
@@ -327,8 +327,7 @@ AccessorValues read_accessor(const tinygltf::Model& model, int index, const std:
     const unsigned char* data = checked_view_data(model, accessor.bufferView, accessor.byteOffset, accessor.count,
                                                   stride, layout.element_size(), name);
     out.values.resize(accessor.count * size_t(layout.components));
-    read_elements(data, accessor.count, stride, layout, accessor.componentType, accessor.normalized,
-                  out.values.data());
+    read_elements(data, accessor.count, stride, layout, accessor.componentType, accessor.normalized, out.values.data());
   } else {
     // Spec: no bufferView means zeros. Such elements cost the file nothing, so a tiny upload could claim
     // billions; they are read only as far as the file's buffers could have held them.
@@ -347,8 +346,8 @@ AccessorValues read_accessor(const tinygltf::Model& model, int index, const std:
 void require_type(const tinygltf::Model& model, int index, int type, const std::vector<int>& component_types,
                   const std::string& label, const std::string& role, const std::string& expected) {
   const tinygltf::Accessor& accessor = model.accessors[index];
-  bool ok = accessor.type == type && std::find(component_types.begin(), component_types.end(),
-                                               accessor.componentType) != component_types.end();
+  bool ok = accessor.type == type &&
+            std::find(component_types.begin(), component_types.end(), accessor.componentType) != component_types.end();
   if (!ok)
     input_error(label + ": accessor " + std::to_string(index) + " (" + role + ") must be " + expected +
                 " (it has type " + std::to_string(accessor.type) + ", componentType " +
@@ -513,7 +512,8 @@ std::vector<Skin> decode_skins(const std::string& path, const tinygltf::Model& m
       if (ibm.count < skin.joints.size())
         input_error(label + ": accessor " + std::to_string(gskin.inverseBindMatrices) + " (inverseBindMatrices) has " +
                     std::to_string(ibm.count) + " matrices for " + std::to_string(skin.joints.size()) + " joints");
-      for (size_t j = 0; j < skin.joints.size(); ++j) skin.joints[j].inverse_bind = column_major_mat4(&ibm.values[j * 16]);
+      for (size_t j = 0; j < skin.joints.size(); ++j)
+        skin.joints[j].inverse_bind = column_major_mat4(&ibm.values[j * 16]);
     }
     skins.push_back(std::move(skin));
   }
@@ -579,8 +579,10 @@ std::vector<glm::uvec3> assemble_triangles(const std::vector<uint32_t>& idx, int
     for (size_t i = 0; i + 2 < idx.size(); i += 3) triangles.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (size_t i = 0; i + 2 < idx.size(); ++i) {
-      if (i % 2 == 0) triangles.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
-      else triangles.emplace_back(idx[i], idx[i + 2], idx[i + 1]);
+      if (i % 2 == 0)
+        triangles.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
+      else
+        triangles.emplace_back(idx[i], idx[i + 2], idx[i + 1]);
     }
   } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (size_t i = 1; i + 1 < idx.size(); ++i) triangles.emplace_back(idx[i], idx[i + 1], idx[0]);
@@ -610,10 +612,10 @@ InfluenceSet read_influence_set(const tinygltf::Model& model, const tinygltf::Pr
   require_type(model, j, TINYGLTF_TYPE_VEC4,
                {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}, label, jname,
                "VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT");
-  require_type(model, w, TINYGLTF_TYPE_VEC4,
-               {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-               label, wname, "VEC4 of FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT");
+  require_type(
+      model, w, TINYGLTF_TYPE_VEC4,
+      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+      label, wname, "VEC4 of FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT");
   for (const auto* values : {&out.joints, &out.weights})
     if (values->count != vertex_count)
       input_error(label + ": " + (values == &out.joints ? jname : wname) + " has " + std::to_string(values->count) +
@@ -644,7 +646,10 @@ bool decode_row(const std::vector<InfluenceSet>& sets, size_t v, size_t joint_co
       sum += weight;
     }
   if (nonfinite || negative || bad_joint || sum == 0) {
-    ++(nonfinite ? stats.rows_nonfinite : negative ? stats.rows_negative : bad_joint ? stats.rows_bad_joint : stats.rows_zero);
+    ++(nonfinite   ? stats.rows_nonfinite
+       : negative  ? stats.rows_negative
+       : bad_joint ? stats.rows_bad_joint
+                   : stats.rows_zero);
     return false;
   }
   if (std::abs(sum - 1.0) > 1e-3) {
@@ -672,7 +677,9 @@ void decode_influences(const tinygltf::Model& model, const tinygltf::Primitive& 
   for (size_t v = 0; v < n; ++v) out.original_valid[v] = decode_row(sets, v, joint_count, out, stats) ? 1 : 0;
 }
 
-int primitive_mode(const tinygltf::Primitive& primitive) { return primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode; }
+int primitive_mode(const tinygltf::Primitive& primitive) {
+  return primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+}
 
 SkinnedPrimitive decode_primitive(const GltfDocument& doc, int mesh, int prim, int node, int skin, WeightStats& stats) {
   const tinygltf::Model& model = doc.model;
@@ -721,7 +728,8 @@ void add_weight_warnings(GltfDocument& doc, const WeightStats& stats) {
     for (size_t i = 0; i < parts.size(); ++i) text += (i ? ", " : "") + parts[i];
     text += " vertices";
     if (stats.unusable() > 0)
-      text += "; the " + std::to_string(stats.unusable()) + " unusable rows are read as unweighted (a bind replaces "
+      text += "; the " + std::to_string(stats.unusable()) +
+              " unusable rows are read as unweighted (a bind replaces "
               "every weight; compare skips them in a reference)";
     doc.warnings.push_back(text);
   }
@@ -754,15 +762,19 @@ void collect_primitives(GltfDocument& doc) {
     const tinygltf::Node& node = model.nodes[n];
     if (node.mesh < 0 || node.skin < 0) continue;
     std::string label = doc.path + ": node " + std::to_string(n) + quoted_name(node.name);
-    if (size_t(node.mesh) >= model.meshes.size()) input_error(label + " uses mesh " + std::to_string(node.mesh) + ", which does not exist");
-    if (size_t(node.skin) >= model.skins.size()) input_error(label + " uses skin " + std::to_string(node.skin) + ", which does not exist");
+    if (size_t(node.mesh) >= model.meshes.size())
+      input_error(label + " uses mesh " + std::to_string(node.mesh) + ", which does not exist");
+    if (size_t(node.skin) >= model.skins.size())
+      input_error(label + " uses skin " + std::to_string(node.skin) + ", which does not exist");
     auto [it, added] = skin_of_mesh.emplace(node.mesh, node.skin);
-    if (added) node_of_mesh[node.mesh] = int(n);
+    if (added)
+      node_of_mesh[node.mesh] = int(n);
     else if (it->second != node.skin)
       input_error(doc.path + ": mesh " + std::to_string(node.mesh) + quoted_name(model.meshes[node.mesh].name) +
                   " is skinned by node " + std::to_string(node_of_mesh[node.mesh]) + " with skin " +
                   std::to_string(it->second) + " and by node " + std::to_string(n) + " with skin " +
-                  std::to_string(node.skin) + ": aiw writes one set of weights per mesh; give each node its own copy of the mesh");
+                  std::to_string(node.skin) +
+                  ": aiw writes one set of weights per mesh; give each node its own copy of the mesh");
   }
   if (skin_of_mesh.empty())
     input_error(doc.path + " has no skinned mesh (no node with both mesh and skin): aiw binds weights to an " +
@@ -795,8 +807,10 @@ std::vector<double> read_accessor_values(const tinygltf::Model& model, int index
 glm::dmat4 node_local_matrix(const tinygltf::Node& node) {
   if (node.matrix.size() == 16) return column_major_mat4(node.matrix.data());
   glm::dmat4 t(1.0), r(1.0), s(1.0);
-  if (node.translation.size() == 3) t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
-  if (node.rotation.size() == 4) r = quaternion_matrix(node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]);
+  if (node.translation.size() == 3)
+    t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
+  if (node.rotation.size() == 4)
+    r = quaternion_matrix(node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]);
   if (node.scale.size() == 3) s[0][0] = node.scale[0], s[1][1] = node.scale[1], s[2][2] = node.scale[2];
   return t * r * s;
 }
@@ -850,8 +864,7 @@ GltfDocument decode_document(const std::string& path, tinygltf::Model model, std
 GltfDocument load_gltf(const std::string& path) {
   std::vector<std::string> warnings;
   const std::vector<unsigned char> bytes = read_file_bytes(path);
-  tinygltf::Model model =
-      parse_model(path, bytes, std::filesystem::path(path).parent_path().string(), true, warnings);
+  tinygltf::Model model = parse_model(path, bytes, std::filesystem::path(path).parent_path().string(), true, warnings);
   return decode_document(path, std::move(model), std::move(warnings));
 }
 

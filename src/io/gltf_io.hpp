@@ -38,9 +38,9 @@ struct TipNode {
 };
 
 struct SkinJoint {
-  int node = -1;            // glTF node index
-  std::string name;         // node name, or "node<N>" when the node has none
-  int parent = -1;          // index into Skin::joints of the nearest ancestor joint of this skin, -1 if none
+  int node = -1;                 // glTF node index
+  std::string name;              // node name, or "node<N>" when the node has none
+  int parent = -1;               // index into Skin::joints of the nearest ancestor joint of this skin, -1 if none
   glm::dmat4 inverse_bind{1.0};  // skin.inverseBindMatrices[j] (identity when the skin has none)
   glm::dmat4 rest_world{1.0};    // the node's world matrix in the file's rest pose (node TRS/matrix chain)
   std::vector<TipNode> tips;     // its child nodes that are not joints of this skin and have no mesh
@@ -49,14 +49,14 @@ struct SkinJoint {
 struct Skin {
   int index = -1;  // index into model.skins
   std::string name;
-  int skeleton = -1;  // skin.skeleton as stored (-1 when absent)
+  int skeleton = -1;              // skin.skeleton as stored (-1 when absent)
   std::vector<SkinJoint> joints;  // in the order of skin.joints: JOINTS_n values index this list
 };
 
 struct SkinnedPrimitive {
-  int mesh = -1, primitive = -1;  // model.meshes[mesh].primitives[primitive]
-  int node = -1;                  // the (first) node that instantiates this mesh with a skin
-  int skin = -1;                  // index into GltfDocument::skins (== model skin index)
+  int mesh = -1, primitive = -1;      // model.meshes[mesh].primitives[primitive]
+  int node = -1;                      // the (first) node that instantiates this mesh with a skin
+  int skin = -1;                      // index into GltfDocument::skins (== model skin index)
   std::vector<glm::vec3> positions;   // POSITION, as stored (bind space)
   std::vector<glm::uvec3> triangles;  // from indices (or none) and mode TRIANGLES/STRIP/FAN; other modes: empty
   // The file's own influences (JOINTS_0/WEIGHTS_0 and _1), decoded from any component type, each row
@@ -72,8 +72,8 @@ struct SkinnedPrimitive {
 
 struct GltfDocument {
   std::string path;
-  tinygltf::Model model;  // the whole file, kept so that save_gltf writes everything else back unchanged
-  std::vector<Skin> skins;                   // one per model.skins entry, same order
+  tinygltf::Model model;    // the whole file, kept so that save_gltf writes everything else back unchanged
+  std::vector<Skin> skins;  // one per model.skins entry, same order
   std::vector<SkinnedPrimitive> primitives;  // every (mesh, primitive) instantiated by a node with a skin
   std::vector<int> node_parent;              // parent node of each node, -1 for roots
   std::vector<std::string> warnings;         // things the loader repaired or ignored
@@ -90,7 +90,7 @@ GltfDocument load_gltf_bytes(const std::string& bytes, const std::string& label)
 
 // New influences for one SkinnedPrimitive (same order as GltfDocument::primitives).
 struct PrimitiveInfluences {
-  int k = 4;  // 4 writes JOINTS_0/WEIGHTS_0, 8 also JOINTS_1/WEIGHTS_1
+  int k = 4;                                                 // 4 writes JOINTS_0/WEIGHTS_0, 8 also JOINTS_1/WEIGHTS_1
   std::vector<std::array<uint16_t, kMaxInfluences>> joints;  // per vertex; unused slots 0
   std::vector<std::array<float, kMaxInfluences>> weights;    // per vertex; unused slots 0, sum 1
 };

@@ -117,11 +117,15 @@ int add_joints(tinygltf::Model& model, const PrimitiveInfluences& in, int first,
   std::vector<uint8_t> narrow_values;
   for (const auto& row : in.joints)
     for (int s = first; s < first + 4; ++s) {
-      if (wide) wide_values.push_back(row[s]);
-      else narrow_values.push_back(uint8_t(row[s]));
+      if (wide)
+        wide_values.push_back(row[s]);
+      else
+        narrow_values.push_back(uint8_t(row[s]));
     }
-  return wide ? add_vec4_accessor(model, as_bytes(wide_values), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, in.joints.size())
-              : add_vec4_accessor(model, as_bytes(narrow_values), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, in.joints.size());
+  return wide
+             ? add_vec4_accessor(model, as_bytes(wide_values), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, in.joints.size())
+             : add_vec4_accessor(model, as_bytes(narrow_values), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                 in.joints.size());
 }
 
 int add_weights(tinygltf::Model& model, const PrimitiveInfluences& in, int first) {
@@ -167,7 +171,9 @@ void visit_instancing_refs(tinygltf::Node& node, const std::function<void(int&)>
 }
 
 void visit_accessor_refs(tinygltf::Model& model, const std::function<void(int&)>& f) {
-  auto maybe = [&](int& index) { if (index >= 0) f(index); };
+  auto maybe = [&](int& index) {
+    if (index >= 0) f(index);
+  };
   for (auto& mesh : model.meshes)
     for (auto& primitive : mesh.primitives) {
       for (auto& [name, index] : primitive.attributes) f(index);
@@ -182,7 +188,9 @@ void visit_accessor_refs(tinygltf::Model& model, const std::function<void(int&)>
 }
 
 void visit_view_refs(tinygltf::Model& model, const std::function<void(int&)>& f) {
-  auto maybe = [&](int& index) { if (index >= 0) f(index); };
+  auto maybe = [&](int& index) {
+    if (index >= 0) f(index);
+  };
   for (auto& accessor : model.accessors) {
     maybe(accessor.bufferView);
     if (accessor.sparse.isSparse) f(accessor.sparse.indices.bufferView), f(accessor.sparse.values.bufferView);
@@ -307,8 +315,10 @@ std::string uri_encode(const std::string& name) {
   static const char* hex = "0123456789ABCDEF";
   std::string out;
   for (unsigned char c : name) {
-    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') out += char(c);
-    else out += '%', out += hex[c >> 4], out += hex[c & 15];
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~')
+      out += char(c);
+    else
+      out += '%', out += hex[c >> 4], out += hex[c & 15];
   }
   return out;
 }
@@ -348,8 +358,10 @@ class StagedFile {
 void append_generator(tinygltf::Model& model) {
   std::string& g = model.asset.generator;
   const std::string tag = "aiw";
-  if (g.empty()) g = tag;
-  else if (g.size() < tag.size() || g.compare(g.size() - tag.size(), tag.size(), tag) != 0) g += " + " + tag;
+  if (g.empty())
+    g = tag;
+  else if (g.size() < tag.size() || g.compare(g.size() - tag.size(), tag.size(), tag) != 0)
+    g += " + " + tag;
 }
 
 }  // namespace

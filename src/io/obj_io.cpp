@@ -93,8 +93,7 @@ class ObjParser {
 
   void read_vertex(const std::vector<std::string_view>& tokens) {
     if (tokens.size() < 4)
-      error_line(line_, "a vertex needs 3 coordinates ('v x y z'), this one has " +
-                            std::to_string(tokens.size() - 1));
+      error_line(line_, "a vertex needs 3 coordinates ('v x y z'), this one has " + std::to_string(tokens.size() - 1));
     const double x = number(tokens[1]), y = number(tokens[2]), z = number(tokens[3]);
     for (size_t i = 4; i < tokens.size(); ++i) number(tokens[i]);  // w or colours: checked, not kept
     mesh_.positions.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));

@@ -14,8 +14,7 @@ class CpuBackend final : public Backend {
   VoxelBricks voxelize_skin(const GridSpec& grid, const TriMesh& mesh, Progress& progress, double&) override {
     return voxelize_skin_bricks(grid, mesh, [&](double f) { progress.update(f); });
   }
-  WindowOccupancy voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh, const std::string&,
-                                     double&) override {
+  WindowOccupancy voxelize_occupancy(const GridSpec& grid, const TriMesh& mesh, const std::string&, double&) override {
     return voxelize_occupancy_window(grid, mesh);
   }
   SolveOutput solve_distances(const DistanceProblem& problem, const std::vector<int32_t>& sample,

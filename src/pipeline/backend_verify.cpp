@@ -30,7 +30,8 @@ void verify_bricks(const VoxelBricks& gpu, const VoxelBricks& cpu) {
     const int64_t cell = std::min(ib < gpu.bricks() ? gpu.cell_of_brick[ib] : INT64_MAX,
                                   jb < cpu.bricks() ? cpu.cell_of_brick[jb] : INT64_MAX);
     const glm::ivec3 c0 = glm::ivec3(int(cell % cpu.cells.x), int(cell / cpu.cells.x % cpu.cells.y),
-                                     int(cell / (int64_t(cpu.cells.x) * cpu.cells.y))) * kVoxelBrick;
+                                     int(cell / (int64_t(cpu.cells.x) * cpu.cells.y))) *
+                          kVoxelBrick;
     for (int bit = 0; bit < kVoxelBrickVoxels; ++bit) {
       const glm::ivec3 c = c0 + glm::ivec3(bit & 3, (bit >> 2) & 3, bit >> 4);
       if (gpu.at(c) != cpu.at(c))
@@ -53,8 +54,8 @@ void verify_weights(const std::vector<VertexWeights>& gpu, const std::vector<Ver
     if (!same)
       fail(ErrorKind::Internal, "--verify: the GPU and CPU weights differ at welded vertex " + std::to_string(v) +
                                     " (GPU " + std::to_string(gpu[v].count) + " influences, first weight " +
-                                    std::to_string(gpu[v].weight[0]) + "; CPU " + std::to_string(cpu[v].count) +
-                                    ", " + std::to_string(cpu[v].weight[0]) + ")");
+                                    std::to_string(gpu[v].weight[0]) + "; CPU " + std::to_string(cpu[v].count) + ", " +
+                                    std::to_string(cpu[v].weight[0]) + ")");
   }
 }
 

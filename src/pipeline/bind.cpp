@@ -71,8 +71,8 @@ void bind_weights(const GltfDocument& doc, const SkinGroup& group, const Anatomy
   progress.end();
 
   progress.stage(label + ": weights");
-  s.weights = skin_weights(group, s.welded, s.graph, s.samples, s.distances, s.bones, opt.weights, opt.joints.rules,
-                           backend);
+  s.weights =
+      skin_weights(group, s.welded, s.graph, s.samples, s.distances, s.bones, opt.weights, opt.joints.rules, backend);
   progress.end();
 }
 

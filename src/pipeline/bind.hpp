@@ -4,8 +4,8 @@
 // The skins over one skeleton are bound together (pipeline/skin_groups.hpp): the primitives they deform
 // are voxelized together on one grid, vertices with identical positions (seams, unwelded soups such as
 // Fox) are welded so that they read the same voxel and get identical weights, and the result is scattered
-// back to the input's vertex order, each primitive with its own skin's joint indices. Joints with an anatomy bone (AIW) take that bone mesh's voxels as sources; every other weighted
-// joint takes the voxels its GVB segments cross.
+// back to the input's vertex order, each primitive with its own skin's joint indices. Joints with an anatomy bone (AIW)
+// take that bone mesh's voxels as sources; every other weighted joint takes the voxels its GVB segments cross.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,7 +26,7 @@ struct BindOptions {
   int neighbors = 26;    // 26 or 6
   WeightOptions weights;
   JointRules joints;
-  int threads = 0;  // 0: one per hardware thread
+  int threads = 0;               // 0: one per hardware thread
   VulkanContext* gpu = nullptr;  // the Vulkan device for the heavy stages; nullptr: the CPU reference
   bool verify = false;           // with gpu: also run the CPU reference and fail on any difference
   int candidates = 0;            // 0: every bone's field; K >= max_influences: the K nearest bones per voxel

@@ -16,13 +16,13 @@ namespace aiw {
 
 // Where a bind's anatomy comes from; at most one of the three.
 struct AnatomyRequest {
-  std::string path;                    // a manifest on disk (the command line)
-  std::optional<AnatomyFiles> files;   // a manifest and its meshes in memory (the service)
-  bool fit = false;                    // --anatomy auto: fit the full-body template into the character
-  RigOptions rig;                      // with fit: joint names (--rig) and --map
-  std::string fit_dir;                 // with fit: also write the fitted anatomy here (default: a temporary folder)
-  std::string label;                   // names the manifest in messages (path, or the upload's name)
-  int resolution = 256;                // with fit: the bind's grid, which the fit measures and checks on
+  std::string path;                   // a manifest on disk (the command line)
+  std::optional<AnatomyFiles> files;  // a manifest and its meshes in memory (the service)
+  bool fit = false;                   // --anatomy auto: fit the full-body template into the character
+  RigOptions rig;                     // with fit: joint names (--rig) and --map
+  std::string fit_dir;                // with fit: also write the fitted anatomy here (default: a temporary folder)
+  std::string label;                  // names the manifest in messages (path, or the upload's name)
+  int resolution = 256;               // with fit: the bind's grid, which the fit measures and checks on
   int threads = 0;
   bool requested() const { return fit || !path.empty() || files.has_value(); }
 };

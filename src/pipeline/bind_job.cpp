@@ -3,8 +3,8 @@
 #include <chrono>
 #include <new>
 
-#include "vk/vk_context.hpp"
 #include "render/preview.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 namespace {
@@ -33,7 +33,8 @@ std::string render_preview(const GltfDocument& doc, const std::vector<PrimitiveI
   return encode_png(render_sheet_image(doc, {{"new weights", influences}}, po));
 }
 
-void run(const BindJobInput& in, const BindJobOptions& opt, VulkanContext* gpu, Progress& progress, BindJobResult& out) {
+void run(const BindJobInput& in, const BindJobOptions& opt, VulkanContext* gpu, Progress& progress,
+         BindJobResult& out) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.verify && !gpu)
     fail(ErrorKind::Usage, "--verify compares the Vulkan path with the CPU; it needs --device auto or gpu");
@@ -114,8 +115,8 @@ BindJobResult run_bind_job(const BindJobInput& input, const BindJobOptions& opti
   } catch (const Error& e) {
     out.error = BindJobError{e.kind(), e.what(), false};
   } catch (const std::bad_alloc&) {
-    out.error = BindJobError{ErrorKind::Bind,
-                             input.label + ": not enough memory for this bind; lower --resolution or free memory", false};
+    out.error = BindJobError{
+        ErrorKind::Bind, input.label + ": not enough memory for this bind; lower --resolution or free memory", false};
   } catch (const std::exception& e) {
     out.error = BindJobError{ErrorKind::Internal, e.what(), true};
   } catch (...) {

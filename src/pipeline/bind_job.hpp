@@ -4,10 +4,9 @@
 //
 // Inputs come from files (the command line) or from bytes in memory (the service: no path from the
 // client is ever opened, see load_gltf_bytes and load_anatomy_files). The anatomy is a manifest or the
-// full-body template fitted into the character first (--anatomy auto, pipeline/bind_anatomy.hpp). The device is the caller's: a
-// server opens one VulkanContext per worker for its whole life. Progress carries the stage reports and
-// the cancel flag; a cancelled job throws inside, unwinds (device buffers are RAII) and returns
-// error kind Cancelled.
+// full-body template fitted into the character first (--anatomy auto, pipeline/bind_anatomy.hpp). The device is the
+// caller's: a server opens one VulkanContext per worker for its whole life. Progress carries the stage reports and the
+// cancel flag; a cancelled job throws inside, unwinds (device buffers are RAII) and returns error kind Cancelled.
 #pragma once
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -24,19 +23,19 @@
 namespace aiw {
 
 struct BindJobInput {
-  std::string label;  // names the glTF in messages and in the report's "input": its path, or an upload's name
-  std::string path;   // the glTF file (the command line); empty: `bytes`
-  std::string bytes;  // the glTF itself (.glb or self-contained .gltf) when `path` is empty
+  std::string label;       // names the glTF in messages and in the report's "input": its path, or an upload's name
+  std::string path;        // the glTF file (the command line); empty: `bytes`
+  std::string bytes;       // the glTF itself (.glb or self-contained .gltf) when `path` is empty
   AnatomyRequest anatomy;  // none (GVB), a manifest on disk or in memory, or the template fit;
                            // its resolution and threads are taken from BindJobOptions::bind
 };
 
 struct BindJobOptions {
-  BindOptions bind;           // resolution, alpha, joints, ...; bind.gpu and bind.verify are set by run_bind_job
-  bool verify = false;        // also run the CPU reference and fail on any difference (needs a device)
-  bool encode_glb = true;     // fill BindJobResult::glb (the command line writing a .gltf sets false)
-  bool preview = false;       // render the dominant-joint sheet into BindJobResult::preview_png
-  std::string output_label;   // the report's "output" and the write stage's name
+  BindOptions bind;          // resolution, alpha, joints, ...; bind.gpu and bind.verify are set by run_bind_job
+  bool verify = false;       // also run the CPU reference and fail on any difference (needs a device)
+  bool encode_glb = true;    // fill BindJobResult::glb (the command line writing a .gltf sets false)
+  bool preview = false;      // render the dominant-joint sheet into BindJobResult::preview_png
+  std::string output_label;  // the report's "output" and the write stage's name
 };
 
 struct BindJobError {
@@ -47,11 +46,11 @@ struct BindJobError {
 };
 
 struct BindJobResult {
-  std::optional<BindJobError> error;  // set: the job failed (nothing else is meaningful but timings)
-  std::string glb;                    // the bound character, as `aiw bind -o X.glb` writes it
-  std::string preview_png;            // with BindJobOptions::preview
-  nlohmann::json report;              // what `aiw bind --report` writes
-  std::vector<std::string> warnings;  // loader, anatomy and bind warnings, in that order
+  std::optional<BindJobError> error;            // set: the job failed (nothing else is meaningful but timings)
+  std::string glb;                              // the bound character, as `aiw bind -o X.glb` writes it
+  std::string preview_png;                      // with BindJobOptions::preview
+  nlohmann::json report;                        // what `aiw bind --report` writes
+  std::vector<std::string> warnings;            // loader, anatomy and bind warnings, in that order
   std::shared_ptr<const GltfDocument> doc;      // the input, for callers writing another format
   std::vector<PrimitiveInfluences> influences;  // the new weights (same order as doc->primitives)
   double seconds = 0;                           // wall time of the whole job

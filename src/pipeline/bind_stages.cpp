@@ -52,8 +52,7 @@ void voxelize_muscles(const Anatomy& anatomy, const GridSpec& grid, const Traver
     if (!inside_grid(grid, mu.mesh))
       fail(ErrorKind::Input, anatomy.path + ": muscle '" + mu.name + "' (" + mu.source +
                                  ") reaches outside the skin's bounding box; check the manifest's units and transform");
-    const WindowOccupancy occ =
-        backend.voxelize_occupancy(grid, mu.mesh, "muscle '" + mu.name + "'", out.device_ms);
+    const WindowOccupancy occ = backend.voxelize_occupancy(grid, mu.mesh, "muscle '" + mu.name + "'", out.device_ms);
     size_t n = 0;
     occ.for_each_occupied(grid, [&](int64_t i) {
       const int32_t v = graph.compact_of(i);
@@ -65,8 +64,8 @@ void voxelize_muscles(const Anatomy& anatomy, const GridSpec& grid, const Traver
 }
 
 // The anatomy bones' occupancies; each must lie mostly inside the skin.
-void voxelize_anatomy_bones(const Anatomy& anatomy, const GridSpec& grid, const TraversalGraph& graph,
-                            Backend& backend, AnatomyVoxels& out) {
+void voxelize_anatomy_bones(const Anatomy& anatomy, const GridSpec& grid, const TraversalGraph& graph, Backend& backend,
+                            AnatomyVoxels& out) {
   for (int b : out.bones) {
     const AnatomyBone& bo = anatomy.bones[b];
     if (!inside_grid(grid, bo.mesh))
@@ -74,8 +73,7 @@ void voxelize_anatomy_bones(const Anatomy& anatomy, const GridSpec& grid, const 
                                  ") lies outside the skin's bounding box; check the manifest's units and transform");
     out.bone_occupancy.push_back(backend.voxelize_occupancy(grid, bo.mesh, "bone '" + bo.name + "'", out.device_ms));
     size_t total = 0, inside = 0;
-    out.bone_occupancy.back().for_each_occupied(
-        grid, [&](int64_t i) { ++total, inside += graph.compact_of(i) >= 0; });
+    out.bone_occupancy.back().for_each_occupied(grid, [&](int64_t i) { ++total, inside += graph.compact_of(i) >= 0; });
     if (total == 0 || 2 * inside < total)
       fail(ErrorKind::Input, anatomy.path + ": bone '" + bo.name + "' (" + bo.source + ") lies outside the skin (" +
                                  std::to_string(inside) + " of its " + std::to_string(total) +
@@ -154,9 +152,8 @@ void assign_anatomy_classes(VoxelGraph& graph, AnatomyVoxels& anatomy) {
   anatomy.muscle_masks = {};
 }
 
-SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
-                     const Anatomy* anatomy, const AnatomyVoxels& av, const JointRules& rules,
-                     const std::string& label) {
+SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg, const Anatomy* anatomy,
+                     const AnatomyVoxels& av, const JointRules& rules, const std::string& label) {
   const Skin& skin = group.skeleton;
   const double width = welded.grid.width;
   SkinBones out;

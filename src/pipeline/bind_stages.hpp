@@ -89,39 +89,37 @@ void assign_anatomy_classes(VoxelGraph& graph, AnatomyVoxels& anatomy);
 // "bones from the skeleton": per joint of the group's skeleton its role and the rule that decided it
 // (rig/bones.hpp), and the bones of the solve with their sources.
 struct SolveBone {  // one weighted joint
-  int joint = -1;  // group joint
+  int joint = -1;   // group joint
   bool anatomic = false;
   int anatomy_index = -1;
   std::vector<uint32_t> sources;  // compact voxels
 };
 struct JointReport {
-  std::string name, role;       // role: joint_role_name, "anatomy bone" or "no voxel in the skin"
-  std::optional<std::string> rule;  // the rig rule(s) that decided the role (not for an anatomy bone)
-  std::string anatomy_bone;     // the anatomy bone's name, for an anatomy bone
-  std::optional<size_t> sources;  // source voxels, for a joint that could carry weight
+  std::string name, role;                  // role: joint_role_name, "anatomy bone" or "no voxel in the skin"
+  std::optional<std::string> rule;         // the rig rule(s) that decided the role (not for an anatomy bone)
+  std::string anatomy_bone;                // the anatomy bone's name, for an anatomy bone
+  std::optional<size_t> sources;           // source voxels, for a joint that could carry weight
   std::optional<double> distance_to_skin;  // voxel widths from its bind position to the skin, when finite
 };
 struct SkinBones {
   std::vector<SolveBone> bones;
-  std::vector<JointReport> joints;     // per joint of the group's skeleton
-  std::vector<std::string> repaired;   // joints whose inverse bind matrix was replaced by the rest pose
-  BoneAxis axis;                       // the file's bone axis (rig/bone_axis.hpp)
-  double median_bone_length = 0;       // voxel widths
+  std::vector<JointReport> joints;    // per joint of the group's skeleton
+  std::vector<std::string> repaired;  // joints whose inverse bind matrix was replaced by the rest pose
+  BoneAxis axis;                      // the file's bone axis (rig/bone_axis.hpp)
+  double median_bone_length = 0;      // voxel widths
   std::vector<std::string> warnings;
 };
 // Throws Error(Bind) when no joint can carry weight.
-SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,
-                     const Anatomy* anatomy, const AnatomyVoxels& anatomy_voxels, const JointRules& rules,
-                     const std::string& label);
+SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph, const Anatomy* anatomy,
+                     const AnatomyVoxels& anatomy_voxels, const JointRules& rules, const std::string& label);
 
 // "sample voxels of the vertices".
 struct VertexSamples {
-  uint32_t components = 0;    // connected components of the graph
+  uint32_t components = 0;      // connected components of the graph
   std::vector<int32_t> sample;  // per welded vertex: compact voxel, or -1
-  size_t moved = 0;           // vertices that read a voxel other than their own
+  size_t moved = 0;             // vertices that read a voxel other than their own
 };
-VertexSamples sample_vertices(const VoxelGraph& graph, const WeldedSkin& welded, const SkinBones& bones,
-                              int neighbors);
+VertexSamples sample_vertices(const VoxelGraph& graph, const WeldedSkin& welded, const SkinBones& bones, int neighbors);
 
 // "anatomic distance": Eq. 1 per bone at the sampled voxels. Where the group's skins list different joints,
 // a vertex may only take weight from its own skin's joints: the other bones are unreached for it.
@@ -136,7 +134,7 @@ SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& wel
 // "weights": Eq. 2 per welded vertex, then (rule chain-boundaries, pipeline/chain_weights.hpp) the sharper
 // hand-over between bones far apart in the skeleton; and how many vertices each bone weights.
 struct SkinWeights {
-  std::vector<VertexWeights> weights;    // per welded vertex
+  std::vector<VertexWeights> weights;     // per welded vertex
   std::vector<size_t> per_bone_vertices;  // per bone of the solve
   double device_ms = 0;
 };

@@ -49,7 +49,8 @@ static void sharpen_vertex(VertexWeights& vw, const std::vector<std::vector<int>
     const double s = share[cluster[k]];
     kept.push_back({vw.weight[size_t(k)] / s * std::pow(s, power) / norm, vw.bone[size_t(k)]});
   }
-  std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  std::sort(kept.begin(), kept.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
   while (kept.size() > 1 && kept.back().first < prune) kept.pop_back();
   double total = 0;
   for (const auto& [w, b] : kept) total += w;

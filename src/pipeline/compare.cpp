@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <functional>
 #include <glm/gtc/quaternion.hpp>
+#include <map>
 #include <random>
 
 #include "core/error.hpp"
@@ -16,8 +16,12 @@ namespace aiw {
 nlohmann::json CompareResult::to_json() const {
   nlohmann::json joints = nlohmann::json::array();
   for (const JointError& e : by_reference_joint)
-    joints.push_back({{"skin", e.skin}, {"joint", e.joint}, {"name", e.name}, {"vertices", e.vertices},
-                      {"error_share", e.error_share}, {"rms", e.rms}});
+    joints.push_back({{"skin", e.skin},
+                      {"joint", e.joint},
+                      {"name", e.name},
+                      {"vertices", e.vertices},
+                      {"error_share", e.error_share},
+                      {"rms", e.rms}});
   return {{"vertices", vertices},
           {"deformation_rms", deformation_rms},
           {"deformation_p99", deformation_p99},
@@ -46,8 +50,10 @@ static std::vector<glm::dmat4> random_pose(const Skin& skin, const BindPose& bin
   std::function<const glm::dmat4&(size_t)> world = [&](size_t j) -> const glm::dmat4& {
     if (!done[j]) {
       const int p = skin.joints[j].parent;
-      if (p < 0) posed[j] = bind.bind_world[j] * rot[j];
-      else posed[j] = world(size_t(p)) * (glm::inverse(bind.bind_world[p]) * bind.bind_world[j]) * rot[j];
+      if (p < 0)
+        posed[j] = bind.bind_world[j] * rot[j];
+      else
+        posed[j] = world(size_t(p)) * (glm::inverse(bind.bind_world[p]) * bind.bind_world[j]) * rot[j];
       done[j] = true;
     }
     return posed[j];
@@ -63,8 +69,8 @@ namespace {
 void check_comparable(const GltfDocument& a, const GltfDocument& b) {
   if (a.primitives.size() != b.primitives.size())
     fail(ErrorKind::Input, a.path + " and " + b.path + " do not have the same skinned primitives (" +
-                               std::to_string(a.primitives.size()) + " against " +
-                               std::to_string(b.primitives.size()) + ")");
+                               std::to_string(a.primitives.size()) + " against " + std::to_string(b.primitives.size()) +
+                               ")");
   for (size_t i = 0; i < a.primitives.size(); ++i) {
     const auto& pa = a.primitives[i];
     const auto& pb = b.primitives[i];
@@ -164,7 +170,8 @@ void compare_deformations(const GltfDocument& a, const GltfDocument& b, const Co
       if (j >= 0) ++by_joint[{a.primitives[i].skin, j}].first;
   for (int pose = 0; pose < o.poses; ++pose) {
     std::vector<std::vector<glm::dmat4>> mats;
-    for (size_t s = 0; s < a.skins.size(); ++s) mats.push_back(random_pose(a.skins[s], bind[s], rng, o.max_angle_degrees));
+    for (size_t s = 0; s < a.skins.size(); ++s)
+      mats.push_back(random_pose(a.skins[s], bind[s], rng, o.max_angle_degrees));
     std::vector<double> dists;
     double sq = 0;
     for (size_t i = 0; i < a.primitives.size(); ++i) {

@@ -31,12 +31,12 @@ struct JointError {
 };
 
 struct CompareResult {
-  size_t vertices = 0;  // vertices scored
-  double deformation_rms = 0;   // mean over poses of RMS distance / bbox diagonal
-  double deformation_p99 = 0;   // mean over poses of the 99th percentile distance / bbox diagonal
-  double weight_difference = 0; // mean over vertices of 1/2 sum |wa - wb|
+  size_t vertices = 0;           // vertices scored
+  double deformation_rms = 0;    // mean over poses of RMS distance / bbox diagonal
+  double deformation_p99 = 0;    // mean over poses of the 99th percentile distance / bbox diagonal
+  double weight_difference = 0;  // mean over vertices of 1/2 sum |wa - wb|
   double dominant_agreement = 0;
-  size_t skipped_reference_vertices = 0;  // vertices not scored: the reference's stored weights are unusable
+  size_t skipped_reference_vertices = 0;       // vertices not scored: the reference's stored weights are unusable
   std::vector<JointError> by_reference_joint;  // where the error sits, largest share first
   nlohmann::json to_json() const;
 };

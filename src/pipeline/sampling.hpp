@@ -1,5 +1,5 @@
-// Where each skin vertex reads its distances (docs/method.md, "Stage 3: weights (Eq. 2)"): the voxel that holds it, or, when that
-// voxel is not traversable or lies in a part of the skin that no bone's sources reach (a separate island),
+// Where each skin vertex reads its distances (docs/method.md, "Stage 3: weights (Eq. 2)"): the voxel that holds it, or,
+// when that voxel is not traversable or lies in a part of the skin that no bone's sources reach (a separate island),
 // the nearest traversable voxel that some bone reaches (Euclidean distance between centres and the vertex).
 #pragma once
 #include <cstdint>

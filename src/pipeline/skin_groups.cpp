@@ -83,8 +83,8 @@ void finish(const GltfDocument& doc, SkinGroup& g, const std::map<int, int>& gro
   sk.skeleton = first.skeleton;
   std::set<int> above_joint;  // nodes with a group joint below them
   for (const auto& [node, u] : group_joint_of_node)
-    for (int a = doc.node_parent[size_t(node)]; a != -1 && above_joint.insert(a).second; a = doc.node_parent[size_t(a)]) {
-    }
+    for (int a = doc.node_parent[size_t(node)]; a != -1 && above_joint.insert(a).second;
+         a = doc.node_parent[size_t(a)]) {}
   for (SkinJoint& j : sk.joints) {
     j.parent = -1;
     for (int a = doc.node_parent[size_t(j.node)]; a != -1 && j.parent < 0; a = doc.node_parent[size_t(a)]) {

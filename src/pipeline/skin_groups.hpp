@@ -19,11 +19,11 @@
 namespace aiw {
 
 struct SkinGroup {
-  std::vector<int> skins;                  // indices into GltfDocument::skins, ascending
-  Skin skeleton;                           // the union of their joints (index: "group joint")
-  std::vector<std::vector<int>> local;     // per entry of `skins`: group joint -> that skin's joint index, or -1
-  std::vector<int> joint_set;              // per entry of `skins`: skins with the same set of joint nodes share it
-  int joint_sets = 1;                      // how many different sets
+  std::vector<int> skins;               // indices into GltfDocument::skins, ascending
+  Skin skeleton;                        // the union of their joints (index: "group joint")
+  std::vector<std::vector<int>> local;  // per entry of `skins`: group joint -> that skin's joint index, or -1
+  std::vector<int> joint_set;           // per entry of `skins`: skins with the same set of joint nodes share it
+  int joint_sets = 1;                   // how many different sets
   // The label for messages: "skin 3", "skin 0 'Body'", "skins 0, 1, 2, 3".
   std::string label(const GltfDocument& doc) const;
   // Index of skin `skin` in `skins` (-1 when not in the group).

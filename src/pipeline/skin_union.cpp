@@ -38,11 +38,13 @@ SkinUnion union_skins(const GltfDocument& doc, int skin) {
   u.doc = doc;
   u.target = group.front();
   for (auto& p : u.doc.primitives)
-    if (p.skin != u.target && std::find(group.begin(), group.end(), p.skin) != group.end()) p.skin = u.target, ++u.merged;
+    if (p.skin != u.target && std::find(group.begin(), group.end(), p.skin) != group.end())
+      p.skin = u.target, ++u.merged;
   return u;
 }
 
-void remap_to_own_skins(const GltfDocument& original, const SkinUnion& u, std::vector<PrimitiveInfluences>& influences) {
+void remap_to_own_skins(const GltfDocument& original, const SkinUnion& u,
+                        std::vector<PrimitiveInfluences>& influences) {
   if (u.merged == 0) return;
   const Skin& target = original.skins[size_t(u.target)];
   for (size_t i = 0; i < original.primitives.size(); ++i) {
@@ -54,7 +56,9 @@ void remap_to_own_skins(const GltfDocument& original, const SkinUnion& u, std::v
     for (auto& row : influences[i].joints)
       for (auto& j : row) {
         const auto it = index_of_node.find(target.joints[j].node);
-        if (it == index_of_node.end()) fail(ErrorKind::Internal, "skin union: a joint of the merged skin is missing from skin " + std::to_string(own));
+        if (it == index_of_node.end())
+          fail(ErrorKind::Internal,
+               "skin union: a joint of the merged skin is missing from skin " + std::to_string(own));
         j = it->second;
       }
   }

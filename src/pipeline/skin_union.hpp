@@ -3,10 +3,10 @@
 // Game characters often come as head, torso, legs and feet, each its own glTF skin over the same
 // joints. A fitted anatomy spans them all (a femur lies in the trousers, the pelvis in both), but
 // aiw::bind voxelizes each skin on its own grid. So for an anatomy bind the primitives of every skin
-// that shares the first such skin's skeleton (same joint nodes and inverse bind matrices) are bound as that skin, on one grid over their union, and the joint
-// indices of the result are mapped back to each primitive's own skin. Skins over other skeletons are
-// left as they are. (Issue #11 makes the bind do this for every bind; then this step has nothing left
-// to merge.)
+// that shares the first such skin's skeleton (same joint nodes and inverse bind matrices) are bound as that skin, on
+// one grid over their union, and the joint indices of the result are mapped back to each primitive's own skin. Skins
+// over other skeletons are left as they are. (Issue #11 makes the bind do this for every bind; then this step has
+// nothing left to merge.)
 #pragma once
 #include <vector>
 

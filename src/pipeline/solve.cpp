@@ -133,9 +133,8 @@ SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem,
     auto show = [](uint32_t x) { return x == kUnreached ? std::string("unreached") : std::to_string(x); };
     fail(ErrorKind::Internal, "--verify: the GPU and CPU anatomic distances differ for bone '" + names[b] +
                                   "' at voxel (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
-                                  std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " +
-                                  show(cpu_value[b]) + " (fixed-point units, " + std::to_string(kDistanceUnits) +
-                                  " per voxel)");
+                                  std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " + show(cpu_value[b]) +
+                                  " (fixed-point units, " + std::to_string(kDistanceUnits) + " per voxel)");
   }
   cpu.stats["verified"] = "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone";
   cpu.stats["gpu_passes"] = stats.passes;

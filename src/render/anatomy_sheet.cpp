@@ -52,7 +52,8 @@ Image compose(const Image& anatomy, const Image& skin) {
       const bool has_a = a != kKey, has_s = s != kKey;
       Rgb base = has_a ? a : kPaper;
       uint8_t* o = out.at(x, y);
-      for (int k = 0; k < 3; ++k) o[k] = has_s ? uint8_t(0.65 * base[size_t(k)] + 0.35 * s[size_t(k)] + 0.5) : base[size_t(k)];
+      for (int k = 0; k < 3; ++k)
+        o[k] = has_s ? uint8_t(0.65 * base[size_t(k)] + 0.35 * s[size_t(k)] + 0.5) : base[size_t(k)];
     }
   return out;
 }

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "core/mesh.hpp"
-#include "vk/vk_context.hpp"
 #include "render/image.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 

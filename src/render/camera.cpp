@@ -27,8 +27,9 @@ Camera frame_camera(View view, const glm::vec3& box_min, const glm::vec3& box_ma
   Camera cam;
   cam.width = width;
   cam.height = height;
-  const glm::vec3 dir = view == View::Front ? glm::vec3(0, 0, 1) : view == View::Back ? glm::vec3(0, 0, -1)
-                                                                                       : glm::vec3(1, 0, 0);
+  const glm::vec3 dir = view == View::Front  ? glm::vec3(0, 0, 1)
+                        : view == View::Back ? glm::vec3(0, 0, -1)
+                                             : glm::vec3(1, 0, 0);
   const glm::vec3 up(0, 1, 0);
   const glm::vec3 center = 0.5f * (box_min + box_max);
   const float radius = std::max(0.5f * glm::length(box_max - box_min), 1e-6f);
@@ -45,8 +46,8 @@ Camera frame_camera(View view, const glm::vec3& box_min, const glm::vec3& box_ma
   const float aspect = float(width) / float(std::max(height, 1));
   const float hx = std::max(0.5f * (hi.x - lo.x), 1e-6f), hy = std::max(0.5f * (hi.y - lo.y), 1e-6f);
   const float half_h = std::max(hy, hx / aspect) * (1.0f + margin), half_w = half_h * aspect;
-  const glm::mat4 proj = glm::orthoRH_ZO(mid.x - half_w, mid.x + half_w, mid.y - half_h, mid.y + half_h,
-                                         radius * 0.98f, radius * 3.02f);
+  const glm::mat4 proj =
+      glm::orthoRH_ZO(mid.x - half_w, mid.x + half_w, mid.y - half_h, mid.y + half_h, radius * 0.98f, radius * 3.02f);
   glm::mat4 flip(1.0f);
   flip[1][1] = -1.0f;  // Vulkan clip space has y down
   cam.view_proj = flip * proj * view_m;

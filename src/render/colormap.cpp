@@ -6,8 +6,8 @@
 namespace aiw {
 
 glm::vec3 heat_color(float weight) {
-  static const glm::vec3 stops[5] = {{0.10f, 0.20f, 0.85f}, {0.0f, 0.80f, 0.90f}, {0.15f, 0.80f, 0.15f},
-                                     {0.95f, 0.90f, 0.05f}, {0.90f, 0.05f, 0.05f}};
+  static const glm::vec3 stops[5] = {
+      {0.10f, 0.20f, 0.85f}, {0.0f, 0.80f, 0.90f}, {0.15f, 0.80f, 0.15f}, {0.95f, 0.90f, 0.05f}, {0.90f, 0.05f, 0.05f}};
   const float t = std::clamp(weight, 0.0f, 1.0f) * 4.0f;
   const int i = std::min(int(t), 3);
   return glm::mix(stops[i], stops[i + 1], t - float(i));

@@ -18,7 +18,10 @@ struct Image {
   Image(int w, int h, Rgb fill = {255, 255, 255});
   uint8_t* at(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }
   const uint8_t* at(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }
-  Rgb rgb(int x, int y) const { const uint8_t* p = at(x, y); return {p[0], p[1], p[2]}; }
+  Rgb rgb(int x, int y) const {
+    const uint8_t* p = at(x, y);
+    return {p[0], p[1], p[2]};
+  }
 };
 
 // Fills the rectangle [x, x+w) x [y, y+h), clipped to the image.

@@ -206,8 +206,8 @@ VkPipeline make_pipeline(VkDevice dev, VkPipelineLayout layout, VkRenderPass pas
   ds.depthWriteEnable = VK_TRUE;
   ds.depthCompareOp = VK_COMPARE_OP_LESS;
   VkPipelineColorBlendAttachmentState cba{};
-  cba.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                       VK_COLOR_COMPONENT_A_BIT;
+  cba.colorWriteMask =
+      VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
   VkPipelineColorBlendStateCreateInfo cb{};
   cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
   cb.attachmentCount = 1;
@@ -334,7 +334,8 @@ void OffscreenRenderer::create_image(VkFormat format, VkImageUsageFlags usage, V
   VkMemoryAllocateInfo ai{};
   ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
   ai.allocationSize = req.size;
-  const int type = find_memory_type(ctx_.memory_properties(), req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  const int type =
+      find_memory_type(ctx_.memory_properties(), req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   if (type < 0) fail(ErrorKind::Device, "no Vulkan memory type for the preview's images");
   ai.memoryTypeIndex = uint32_t(type);
   AIW_VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &memory));
@@ -388,8 +389,8 @@ Image OffscreenRenderer::render(const std::vector<MeshDraw>& meshes, const Camer
   push.shading = glm::vec4(shading.ambient, shading.diffuse, 0.0f, 0.0f);
   ctx_.run_once([&](VkCommandBuffer cb) {
     VkClearValue clear[2]{};
-    clear[0].color = {{shading.background[0] / 255.0f, shading.background[1] / 255.0f,
-                       shading.background[2] / 255.0f, 1.0f}};
+    clear[0].color = {
+        {shading.background[0] / 255.0f, shading.background[1] / 255.0f, shading.background[2] / 255.0f, 1.0f}};
     clear[1].depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;

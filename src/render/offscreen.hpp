@@ -13,10 +13,10 @@
 #include <glm/glm.hpp>
 #include <vector>
 
-#include "vk/vk_buffer.hpp"
-#include "vk/vk_context.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
+#include "vk/vk_buffer.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 

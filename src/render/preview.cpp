@@ -11,10 +11,10 @@
 #include "core/error.hpp"
 #include "cpu/lbs.hpp"
 #include "gpu/lbs_gpu.hpp"
-#include "rig/posing.hpp"
 #include "render/colormap.hpp"
 #include "render/font.hpp"
 #include "render/offscreen.hpp"
+#include "rig/posing.hpp"
 
 namespace aiw {
 
@@ -30,7 +30,8 @@ WeightSet original_weight_set(const GltfDocument& doc, const std::string& label)
   s.label = label;
   for (const auto& p : doc.primitives) {
     if (p.original_influences == 0)
-      fail(ErrorKind::Input, doc.path + ": mesh " + std::to_string(p.mesh) + " primitive " + std::to_string(p.primitive) +
+      fail(ErrorKind::Input, doc.path + ": mesh " + std::to_string(p.mesh) + " primitive " +
+                                 std::to_string(p.primitive) +
                                  " has no weights (JOINTS_0/WEIGHTS_0) to show; bind it first (aiw bind)");
     PrimitiveInfluences inf;
     inf.k = p.original_influences;

@@ -18,10 +18,10 @@
 #include <utility>
 #include <vector>
 
-#include "vk/vk_context.hpp"
 #include "io/gltf_io.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 
@@ -31,15 +31,15 @@ PreviewColor parse_preview_color(const std::string& name);  // shaded | dominant
 struct PreviewOptions {
   std::vector<View> views{View::Front};
   PreviewColor color = PreviewColor::Shaded;
-  std::string bone;          // PreviewColor::Bone: the joint's node name
-  std::string animation;     // name or decimal index; empty: none (rest pose), or the first one with frames
-  double time = 0.0;         // seconds, with `animation` (clamped to its range)
-  std::string pose_file;     // JSON pose file (rig/posing.hpp), applied on top
-  int frames = 0;            // > 0: a contact sheet of that many frames across the animation
-  int width = 240, height = 320;  // one tile, pixels
-  int supersample = 2;       // render at this factor and box-filter down (1: off)
-  std::string title;         // first line of the sheet; empty: file name and colour mode
-  ContextOptions device;     // the Vulkan device, when `context` is null
+  std::string bone;                  // PreviewColor::Bone: the joint's node name
+  std::string animation;             // name or decimal index; empty: none (rest pose), or the first one with frames
+  double time = 0.0;                 // seconds, with `animation` (clamped to its range)
+  std::string pose_file;             // JSON pose file (rig/posing.hpp), applied on top
+  int frames = 0;                    // > 0: a contact sheet of that many frames across the animation
+  int width = 240, height = 320;     // one tile, pixels
+  int supersample = 2;               // render at this factor and box-filter down (1: off)
+  std::string title;                 // first line of the sheet; empty: file name and colour mode
+  ContextOptions device;             // the Vulkan device, when `context` is null
   VulkanContext* context = nullptr;  // use this device (tests, or a caller that has one open)
 };
 

@@ -42,7 +42,8 @@ BindPose joint_bind_positions(const Skin& skin, double scale, std::vector<std::s
     if (agree > best_agree) best_agree = agree, best = m;
   }
   if (2 * best_agree <= n) {
-    warnings.push_back("skin '" + skin.name + "': the rest pose differs from the bind pose; joint positions are taken "
+    warnings.push_back("skin '" + skin.name +
+                       "': the rest pose differs from the bind pose; joint positions are taken "
                        "from the inverse bind matrices as they are");
     return out;
   }

@@ -21,9 +21,9 @@
 namespace aiw {
 
 struct BindPose {
-  std::vector<glm::dvec3> position;     // per joint of the skin, bind space
-  std::vector<glm::dmat4> bind_world;   // per joint: its frame in bind space (inverse of the inverse bind matrix)
-  std::vector<int> repaired;         // joints whose inverse bind matrix contradicted the rest pose
+  std::vector<glm::dvec3> position;    // per joint of the skin, bind space
+  std::vector<glm::dmat4> bind_world;  // per joint: its frame in bind space (inverse of the inverse bind matrix)
+  std::vector<int> repaired;           // joints whose inverse bind matrix contradicted the rest pose
 };
 
 // `scale` is a length of the model (e.g. its bounding-box diagonal); the agreement tolerance is 1% of it.

@@ -15,7 +15,8 @@ glm::dvec3 BoneAxis::direction(const glm::dmat4& bind_world) const {
   return len > 0 ? a * (double(sign) / len) : a;
 }
 
-BoneAxis detect_bone_axis(const std::vector<glm::dmat4>& bind_world, const std::vector<std::vector<glm::dvec3>>& children) {
+BoneAxis detect_bone_axis(const std::vector<glm::dmat4>& bind_world,
+                          const std::vector<std::vector<glm::dvec3>>& children) {
   constexpr double kAgree = 0.95;
   int votes[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // [axis][sign < 0]
   BoneAxis out;

@@ -16,16 +16,17 @@ namespace aiw {
 
 struct BoneAxis {
   bool found = false;
-  int axis = -1;     // 0, 1, 2: local x, y, z of the joints' bind frames
-  int sign = 1;      // +1 or -1
-  int joints = 0;    // joints with exactly one child node
-  int agreeing = 0;  // of which point at it along the chosen signed axis
+  int axis = -1;             // 0, 1, 2: local x, y, z of the joints' bind frames
+  int sign = 1;              // +1 or -1
+  int joints = 0;            // joints with exactly one child node
+  int agreeing = 0;          // of which point at it along the chosen signed axis
   std::string name() const;  // "+Y", "-X", ..., or "none"
   // The axis of joint j's bind frame in bind space (unit length).
   glm::dvec3 direction(const glm::dmat4& bind_world) const;
 };
 
 // `children[j]`: bind positions of joint j's child nodes (child joints and tip nodes); `bind_world[j]`: its frame.
-BoneAxis detect_bone_axis(const std::vector<glm::dmat4>& bind_world, const std::vector<std::vector<glm::dvec3>>& children);
+BoneAxis detect_bone_axis(const std::vector<glm::dmat4>& bind_world,
+                          const std::vector<std::vector<glm::dvec3>>& children);
 
 }  // namespace aiw

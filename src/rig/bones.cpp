@@ -33,10 +33,17 @@ bool glob_match(const std::string& pattern, const std::string& text) {
   const std::string p = lower(pattern), t = lower(text);
   size_t pi = 0, ti = 0, star = std::string::npos, mark = 0;
   while (ti < t.size()) {
-    if (pi < p.size() && (p[pi] == '?' || p[pi] == t[ti])) { ++pi; ++ti; }
-    else if (pi < p.size() && p[pi] == '*') { star = pi++; mark = ti; }
-    else if (star != std::string::npos) { pi = star + 1; ti = ++mark; }
-    else return false;
+    if (pi < p.size() && (p[pi] == '?' || p[pi] == t[ti])) {
+      ++pi;
+      ++ti;
+    } else if (pi < p.size() && p[pi] == '*') {
+      star = pi++;
+      mark = ti;
+    } else if (star != std::string::npos) {
+      pi = star + 1;
+      ti = ++mark;
+    } else
+      return false;
   }
   while (pi < p.size() && p[pi] == '*') ++pi;
   return pi == p.size();
@@ -69,8 +76,8 @@ struct Rig {
   const Skin& skin;
   const std::vector<glm::dvec3>& pos;
   const std::vector<glm::dmat4>& frame;
-  std::vector<std::vector<int>> children;      // child joints, IK targets aside
-  std::vector<std::vector<glm::dvec3>> tips;   // tip nodes' bind positions
+  std::vector<std::vector<int>> children;     // child joints, IK targets aside
+  std::vector<std::vector<glm::dvec3>> tips;  // tip nodes' bind positions
 };
 
 double median_bone_length(const Rig& rig) {
@@ -110,7 +117,8 @@ Segment ray(const SkinQuery& q, const glm::dvec3& from, const glm::dvec3& dir, c
   for (double t = q.step; t <= q.max_length; t += q.step) {
     const glm::dvec3 p = from + dir * t;
     if (!q.inside(p)) break;
-    if (std::any_of(stops.begin(), stops.end(), [&](const glm::dvec3& s) { return glm::length(p - s) < q.voxel; })) break;
+    if (std::any_of(stops.begin(), stops.end(), [&](const glm::dvec3& s) { return glm::length(p - s) < q.voxel; }))
+      break;
     end = p;
   }
   return {from, end};
@@ -135,8 +143,10 @@ void assign_roles(const Rig& rig, const JointRules& rules, const SkinQuery& q, S
   const size_t n = rig.pos.size();
   for (size_t j = 0; j < n; ++j) {
     const std::string& name = rig.skin.joints[j].name;
-    if (is_ik_target(name)) out.role[j] = JointRole::IkTarget, out.rule[j] = "name contains 'pole' or 'target'";
-    else if (is_end_marker(name)) out.role[j] = JointRole::EndMarker, out.rule[j] = "name ends in 'end'";
+    if (is_ik_target(name))
+      out.role[j] = JointRole::IkTarget, out.rule[j] = "name contains 'pole' or 'target'";
+    else if (is_end_marker(name))
+      out.role[j] = JointRole::EndMarker, out.rule[j] = "name ends in 'end'";
   }
   for (size_t j = 0; j < n; ++j) out.distance[j] = distance_to_skin(q, rig.pos[j], 4 * out.far_distance);
   if (rules.rules.far_joints && out.far_distance > 0)
@@ -188,7 +198,8 @@ void joint_segments(const Rig& rig, size_t j, const JointRules& rules, const Ski
   if (leaf && !tips && parts.empty()) {  // docs/method.md: a leaf continues its parent's direction
     const int parent = rig.skin.joints[j].parent;
     glm::dvec3 dir(0.0);
-    if (parent >= 0 && glm::length(rig.pos[j] - rig.pos[parent]) > 0) dir = glm::normalize(rig.pos[j] - rig.pos[parent]);
+    if (parent >= 0 && glm::length(rig.pos[j] - rig.pos[parent]) > 0)
+      dir = glm::normalize(rig.pos[j] - rig.pos[parent]);
     segs.push_back(glm::length(dir) > 0 && inside ? ray(q, rig.pos[j], dir, {}) : Segment{rig.pos[j], rig.pos[j]});
     parts.push_back(glm::length(dir) > 0 && inside ? "parent direction" : "point");
   }

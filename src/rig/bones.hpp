@@ -48,8 +48,8 @@ const char* joint_role_name(JointRole role);
 
 // What the rules need to know about the skin's traversable voxels (bind space).
 struct SkinQuery {
-  std::function<bool(const glm::dvec3&)> inside;                // p lies in a traversable voxel
-  std::function<bool(const std::vector<Segment>&)> crosses;     // the segments pass through a traversable voxel
+  std::function<bool(const glm::dvec3&)> inside;             // p lies in a traversable voxel
+  std::function<bool(const std::vector<Segment>&)> crosses;  // the segments pass through a traversable voxel
   // The centre of the traversable voxel nearest to p within max_distance, if any.
   std::function<bool(const glm::dvec3& p, double max_distance, glm::dvec3& centre)> nearest;
   double voxel = 1.0;       // voxel width

@@ -27,7 +27,8 @@ struct Tree {
   std::vector<int> size;  // joints in the subtree
   std::vector<bool> marker;
 
-  Tree(const Skin& skin, const std::vector<glm::dvec3>& p) : pos(p), children(p.size()), size(p.size(), 1), marker(p.size()) {
+  Tree(const Skin& skin, const std::vector<glm::dvec3>& p)
+      : pos(p), children(p.size()), size(p.size(), 1), marker(p.size()) {
     for (size_t j = 0; j < p.size(); ++j) {
       marker[j] = is_marker(skin.joints[j].name);
       if (skin.joints[j].parent >= 0 && !marker[j]) children[size_t(skin.joints[j].parent)].push_back(int(j));
@@ -65,8 +66,8 @@ struct Tree {
 };
 
 struct LimbPair {
-  int at = -1;                 // the joint both hang from
-  std::vector<int> a, b;       // their main chains
+  int at = -1;            // the joint both hang from
+  std::vector<int> a, b;  // their main chains
   double length = 0;
 };
 
@@ -149,9 +150,11 @@ RoleMap hierarchy_roles(const Skin& skin, const std::vector<glm::dvec3>& pos, st
   const LimbPair *legs = nullptr, *arms = nullptr;
   for (const auto& p : pairs)
     for (const auto& q : pairs)
-      if (t.is_ancestor(p.at, q.at, skin) && (!legs || p.length + q.length > legs->length + arms->length)) legs = &p, arms = &q;
+      if (t.is_ancestor(p.at, q.at, skin) && (!legs || p.length + q.length > legs->length + arms->length))
+        legs = &p, arms = &q;
   if (!legs) {
-    why = std::to_string(pairs.size()) + " mirrored limb pair(s) found, but no leg pair at a joint with an arm pair below it";
+    why = std::to_string(pairs.size()) +
+          " mirrored limb pair(s) found, but no leg pair at a joint with an arm pair below it";
     return {};
   }
   RoleMap roles;
@@ -165,8 +168,10 @@ RoleMap hierarchy_roles(const Skin& skin, const std::vector<glm::dvec3>& pos, st
     if (c != arms->a[0] && c != arms->b[0] && t.length(t.chain(c)) >= t.length(neck)) neck = t.chain(c);
   // One joint: the head. More: the first is the neck, the second the head (what follows it are eyes, jaw
   // or tips, which keep their own segments).
-  if (neck.size() == 1) roles["head"] = {neck[0]};
-  else if (neck.size() >= 2) roles["neck"] = {neck[0]}, roles["head"] = {neck[1]};
+  if (neck.size() == 1)
+    roles["head"] = {neck[0]};
+  else if (neck.size() >= 2)
+    roles["neck"] = {neck[0]}, roles["head"] = {neck[1]};
   const bool swap = name_side(skin, legs->a) == 1 || name_side(skin, arms->a) == 1;
   assign_leg(t, legs->a, swap ? "_l" : "_r", roles);
   assign_leg(t, legs->b, swap ? "_r" : "_l", roles);

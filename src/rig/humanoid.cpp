@@ -9,8 +9,9 @@ namespace aiw {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const char* kAdvice = "the anatomy template is a standing human; bind this character without --anatomy (GVB), or "
-                      "give --map joints.json if it is a humanoid with unusual joint names (docs/anatomy-fit.md)";
+const char* kAdvice =
+    "the anatomy template is a standing human; bind this character without --anatomy (GVB), or "
+    "give --map joints.json if it is a humanoid with unusual joint names (docs/anatomy-fit.md)";
 
 int first(const RoleMap& r, const std::string& role) {
   const auto it = r.find(role);
@@ -29,14 +30,22 @@ bool has_arm(const RoleMap& r) {
 
 // The torso's two ends in the character: (lower, upper) joint positions, or false.
 bool torso_ends(const RoleMap& r, const std::vector<glm::dvec3>& p, glm::dvec3& lower, glm::dvec3& upper) {
-  if (have(r, "thigh_r") && have(r, "thigh_l")) lower = 0.5 * (p[size_t(first(r, "thigh_r"))] + p[size_t(first(r, "thigh_l"))]);
-  else if (have(r, "spine_t12")) lower = p[size_t(first(r, "spine_t12"))];
-  else if (have(r, "hips")) lower = p[size_t(first(r, "hips"))];
-  else return false;
-  if (have(r, "neck")) upper = p[size_t(first(r, "neck"))];
-  else if (have(r, "spine_t1")) upper = p[size_t(first(r, "spine_t1"))];
-  else if (have(r, "head")) upper = p[size_t(first(r, "head"))];
-  else return false;
+  if (have(r, "thigh_r") && have(r, "thigh_l"))
+    lower = 0.5 * (p[size_t(first(r, "thigh_r"))] + p[size_t(first(r, "thigh_l"))]);
+  else if (have(r, "spine_t12"))
+    lower = p[size_t(first(r, "spine_t12"))];
+  else if (have(r, "hips"))
+    lower = p[size_t(first(r, "hips"))];
+  else
+    return false;
+  if (have(r, "neck"))
+    upper = p[size_t(first(r, "neck"))];
+  else if (have(r, "spine_t1"))
+    upper = p[size_t(first(r, "spine_t1"))];
+  else if (have(r, "head"))
+    upper = p[size_t(first(r, "head"))];
+  else
+    return false;
   return glm::length(upper - lower) > 0;
 }
 
@@ -103,7 +112,8 @@ void orient(const Skin& skin, Humanoid& h, const std::vector<glm::dvec3>& p, con
   glm::dvec3 toes(0.0);
   for (const char* s : {"_r", "_l"})
     if (have(r, std::string("toes") + s) && have(r, std::string("foot") + s))
-      toes += horizontal(p[size_t(first(r, std::string("toes") + s))] - p[size_t(first(r, std::string("foot") + s))], h.up);
+      toes +=
+          horizontal(p[size_t(first(r, std::string("toes") + s))] - p[size_t(first(r, std::string("foot") + s))], h.up);
   glm::dvec3 front(0.0);
   if (glm::length(toes) > 0) front = glm::normalize(toes), h.facing = "toes";
   if (glm::length(front) == 0) {
@@ -136,7 +146,8 @@ bool ends_with(const std::string& s, const std::string& t) {
 // Sets every sided role from the geometry: per limb (arm roles, leg roles) the side whose joints lie
 // on the character's right becomes _r; "_?" roles go by their own position.
 void resolve_sides(Humanoid& h, const std::vector<glm::dvec3>& p, const glm::dvec3& mid) {
-  const std::vector<std::string> arm = {"clavicle", "scapula", "upper_arm", "forearm", "hand", "fingers", "hand_end", "wrist_end"};
+  const std::vector<std::string> arm = {"clavicle", "scapula", "upper_arm", "forearm",
+                                        "hand",     "fingers", "hand_end",  "wrist_end"};
   const std::vector<std::string> leg = {"thigh", "shank", "foot", "toes", "toe_end"};
   RoleMap out;
   for (int li = 0; li < 2; ++li) {
@@ -146,15 +157,17 @@ void resolve_sides(Humanoid& h, const std::vector<glm::dvec3>& p, const glm::dve
       for (int s = 0; s < 2; ++s)
         for (int j : h.roles[base + (s == 0 ? "_r" : "_l")]) side_of[s] += glm::dot(p[size_t(j)] - mid, h.right);
     const bool swap = side_of[0] < side_of[1];
-    if (swap) h.notes.push_back(std::string("the names' right and left ") + (li == 0 ? "arms" : "legs") +
-                                " lie on the other side of the body; sides are taken from the geometry");
+    if (swap)
+      h.notes.push_back(std::string("the names' right and left ") + (li == 0 ? "arms" : "legs") +
+                        " lie on the other side of the body; sides are taken from the geometry");
     for (const auto& base : limb) {
       for (int s = 0; s < 2; ++s) {
         auto& v = h.roles[base + (s == 0 ? "_r" : "_l")];
         auto& dst = out[base + ((s == 0) != swap ? "_r" : "_l")];
         dst.insert(dst.end(), v.begin(), v.end());
       }
-      for (int j : h.roles[base + "_?"]) out[base + (glm::dot(p[size_t(j)] - mid, h.right) >= 0 ? "_r" : "_l")].push_back(j);
+      for (int j : h.roles[base + "_?"])
+        out[base + (glm::dot(p[size_t(j)] - mid, h.right) >= 0 ? "_r" : "_l")].push_back(j);
     }
   }
   for (auto& [role, js] : h.roles)
@@ -174,7 +187,8 @@ void check_standing(const Skin& skin, const Humanoid& h, const std::vector<glm::
     if (angle > 35)
       fail(ErrorKind::Bind, "not a standing humanoid: the leg " + skin.joints[size_t(hip)].name + " -> " +
                                 skin.joints[size_t(end)].name + " points " + std::to_string(int(std::lround(angle))) +
-                                " degrees away from the torso's downward direction (a standing human: under 35); " + kAdvice);
+                                " degrees away from the torso's downward direction (a standing human: under 35); " +
+                                kAdvice);
   }
   const int head = first(h.roles, "head"), neck = first(h.roles, "neck");
   if (head >= 0 && neck >= 0 && glm::dot(p[size_t(head)] - p[size_t(neck)], h.up) <= 0)
@@ -198,9 +212,12 @@ Humanoid analyse_humanoid(const Skin& skin, const std::vector<glm::dvec3>& p, co
     h.roles = r, h.method = "preset " + name;
     if (!has_core(r, p)) {
       RoleMap hr = hierarchy_roles(skin, p, why);
-      if (has_core(hr, p)) h.roles = hr, h.method = "hierarchy", names_have_sides = false;
-      else why = (name.empty() ? "no name preset matches" : "best name preset '" + name + "' finds " + found_list(skin, r)) +
-                 "; hierarchy: " + (why.empty() ? "no torso and arm" : why);
+      if (has_core(hr, p))
+        h.roles = hr, h.method = "hierarchy", names_have_sides = false;
+      else
+        why =
+            (name.empty() ? "no name preset matches" : "best name preset '" + name + "' finds " + found_list(skin, r)) +
+            "; hierarchy: " + (why.empty() ? "no torso and arm" : why);
     }
   } else {
     h.roles = match_preset(skin, opt.rig), h.method = "preset " + opt.rig;

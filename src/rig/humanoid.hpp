@@ -38,8 +38,8 @@ struct RigOptions {
 };
 
 struct Humanoid {
-  RoleMap roles;            // sides resolved (_r is the character's right)
-  std::string method;       // "preset quaternius", "hierarchy", "... + map joints.json"
+  RoleMap roles;       // sides resolved (_r is the character's right)
+  std::string method;  // "preset quaternius", "hierarchy", "... + map joints.json"
   glm::dvec3 up{0, 1, 0}, anterior{0, 0, 1}, right{-1, 0, 0};
   std::string facing;       // what set `anterior`: toes, feet, names, convention
   std::vector<int> extras;  // joints with no role

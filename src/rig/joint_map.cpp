@@ -26,6 +26,8 @@ struct Preset {
 const char* kFingerWords[] = {"Thumb", "Index", "Middle", "Ring", "Pinky", "Little"};
 
 const std::vector<Preset>& presets() {
+  // One preset per block, its name patterns packed as a table (kept so by hand):
+  // clang-format off
   static const std::vector<Preset> p = {
       {"mixamo", {"Right", "Left"}, {"Right", "Left"},
        {{"Hips", "hips"}, {"Spine", "spine"}, {"Spine1", "spine"}, {"Spine2", "spine"}, {"Spine3", "spine"},
@@ -66,6 +68,7 @@ const std::vector<Preset>& presets() {
         {"Pinky*.{S}", "fingers"}, {"Thumb*.{S}", "fingers"}, {"Palm*.{S}", "fingers"}, {"UpperLeg.{S}", "thigh"},
         {"LowerLeg.{S}", "shank"}, {"Foot.{S}", "foot"}, {"Toes.{S}", "toes"}, {"Toe.{S}", "toes"}}},
   };
+  // clang-format on
   return p;
 }
 
@@ -75,7 +78,8 @@ std::string lower(std::string s) {
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
   return s;
 }
 
@@ -123,7 +127,7 @@ std::string body_word_role(std::string base, bool anatomical) {
   while (!base.empty() && std::isdigit(static_cast<unsigned char>(base.back()))) base.pop_back();
   if (anatomical) {
     static const std::map<std::string, std::string> a = {
-        {"thorax", "spine_t12"}, {"thoraxend", "spine_t1"}, {"pelvis", "hips"}, {"clavicle", "clavicle"},
+        {"thorax", "spine_t12"}, {"thoraxend", "spine_t1"}, {"pelvis", "hips"},     {"clavicle", "clavicle"},
         {"scapula", "scapula"},  {"humerus", "upper_arm"},  {"forearm", "forearm"}, {"forearmend", "wrist_end"},
         {"hand", "hand"},        {"femur", "thigh"},        {"tibia", "shank"},     {"foot", "foot"},
         {"skull", "head"},       {"cervical", "neck"}};
@@ -131,15 +135,18 @@ std::string body_word_role(std::string base, bool anatomical) {
     return it == a.end() ? "" : it->second;
   }
   static const std::map<std::string, std::string> g = {
-      {"hips", "hips"},         {"hip", "hips"},           {"pelvis", "hips"},      {"spine", "spine"},
-      {"abdomen", "spine"},     {"torso", "spine"},        {"chest", "spine"},      {"upperchest", "spine"},
-      {"neck", "neck"},         {"head", "head"},          {"jaw", "jaw"},          {"shoulder", "clavicle"},
-      {"clavicle", "clavicle"}, {"collar", "clavicle"},    {"upperarm", "upper_arm"}, {"uparm", "upper_arm"},
-      {"arm", "upper_arm"},     {"forearm", "forearm"},    {"lowerarm", "forearm"}, {"elbow", "forearm"},
-      {"hand", "hand"},         {"wrist", "hand"},         {"thigh", "thigh"},      {"upperleg", "thigh"},
-      {"upleg", "thigh"},       {"shin", "shank"},         {"calf", "shank"},       {"lowerleg", "shank"},
-      {"knee", "shank"},        {"foot", "foot"},          {"ankle", "foot"},       {"toe", "toes"},
-      {"toes", "toes"},         {"toebase", "toes"},       {"ball", "toes"}};
+      {"hips", "hips"},         {"hip", "hips"},         {"pelvis", "hips"},
+      {"spine", "spine"},       {"abdomen", "spine"},    {"torso", "spine"},
+      {"chest", "spine"},       {"upperchest", "spine"}, {"neck", "neck"},
+      {"head", "head"},         {"jaw", "jaw"},          {"shoulder", "clavicle"},
+      {"clavicle", "clavicle"}, {"collar", "clavicle"},  {"upperarm", "upper_arm"},
+      {"uparm", "upper_arm"},   {"arm", "upper_arm"},    {"forearm", "forearm"},
+      {"lowerarm", "forearm"},  {"elbow", "forearm"},    {"hand", "hand"},
+      {"wrist", "hand"},        {"thigh", "thigh"},      {"upperleg", "thigh"},
+      {"upleg", "thigh"},       {"shin", "shank"},       {"calf", "shank"},
+      {"lowerleg", "shank"},    {"knee", "shank"},       {"foot", "foot"},
+      {"ankle", "foot"},        {"toe", "toes"},         {"toes", "toes"},
+      {"toebase", "toes"},      {"ball", "toes"}};
   const auto it = g.find(base);
   if (it != g.end()) return it->second;
   for (const char* f : kFingerWords)
@@ -201,8 +208,8 @@ bool role_is_multi(const std::string& role) {
 }
 
 const std::vector<std::string>& rig_preset_names() {
-  static const std::vector<std::string> names = {"mixamo", "unreal", "unity", "vrm", "rigify", "quaternius", "anatomical",
-                                                 "generic"};
+  static const std::vector<std::string> names = {"mixamo", "unreal",     "unity",      "vrm",
+                                                 "rigify", "quaternius", "anatomical", "generic"};
   return names;
 }
 
@@ -247,14 +254,16 @@ void apply_map_file(const Skin& skin, const std::string& path, RoleMap& roles) {
     fail(ErrorKind::Input, path + ": not valid JSON: " + e.what());
   }
   if (!j.is_object() || j.value("aiw_joint_map", 0) != 1 || !j.contains("joints") || !j["joints"].is_object())
-    fail(ErrorKind::Input, path + ": a joint map is {\"aiw_joint_map\": 1, \"joints\": {\"<role>\": \"<joint>\", ...}}");
+    fail(ErrorKind::Input,
+         path + ": a joint map is {\"aiw_joint_map\": 1, \"joints\": {\"<role>\": \"<joint>\", ...}}");
   const auto& known = rig_roles();
   auto find_joint = [&](const std::string& name, const std::string& role) {
     for (size_t k = 0; k < skin.joints.size(); ++k)
       if (skin.joints[k].name == name) return int(k);
     std::string similar;
     for (const auto& sj : skin.joints)
-      if (lower(sj.name).find(lower(strip_namespace(name))) != std::string::npos || lower(name).find(lower(sj.name)) != std::string::npos)
+      if (lower(sj.name).find(lower(strip_namespace(name))) != std::string::npos ||
+          lower(name).find(lower(sj.name)) != std::string::npos)
         similar += (similar.empty() ? "" : ", ") + sj.name;
     fail(ErrorKind::Input, path + ": joints." + role + ": '" + name + "' is not a joint of the skin" +
                                (similar.empty() ? "" : "; similar joints: " + similar) + " (names are case-sensitive)");
@@ -262,15 +271,21 @@ void apply_map_file(const Skin& skin, const std::string& path, RoleMap& roles) {
   for (const auto& [role, value] : j["joints"].items()) {
     if (role.rfind("_", 0) == 0) continue;
     if (std::find(known.begin(), known.end(), role) == known.end())
-      fail(ErrorKind::Input, path + ": joints: unknown role '" + role + "'; roles are hips, spine, neck, head, "
+      fail(ErrorKind::Input, path + ": joints: unknown role '" + role +
+                                 "'; roles are hips, spine, neck, head, "
                                  "clavicle_r, upper_arm_r, forearm_r, hand_r, thigh_r, shank_r, foot_r, toes_r, ... "
                                  "(docs/anatomy-fit.md)");
     std::vector<int> js;
-    if (value.is_string()) js.push_back(find_joint(value.get<std::string>(), role));
+    if (value.is_string())
+      js.push_back(find_joint(value.get<std::string>(), role));
     else if (value.is_array() && role_is_multi(role))
       for (const auto& v : value) js.push_back(find_joint(v.is_string() ? v.get<std::string>() : v.dump(), role));
-    else fail(ErrorKind::Input, path + ": joints." + role + ": give a joint name" + (role_is_multi(role) ? " or a list of names" : ""));
-    for (auto& [r, v] : roles) v.erase(std::remove_if(v.begin(), v.end(), [&](int x) { return std::count(js.begin(), js.end(), x) > 0; }), v.end());
+    else
+      fail(ErrorKind::Input,
+           path + ": joints." + role + ": give a joint name" + (role_is_multi(role) ? " or a list of names" : ""));
+    for (auto& [r, v] : roles)
+      v.erase(std::remove_if(v.begin(), v.end(), [&](int x) { return std::count(js.begin(), js.end(), x) > 0; }),
+              v.end());
     roles[role] = js;
   }
   for (auto it = roles.begin(); it != roles.end();) it = it->second.empty() ? roles.erase(it) : std::next(it);

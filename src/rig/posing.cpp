@@ -37,8 +37,8 @@ int find_animation(const GltfDocument& doc, const std::string& key) {
   std::string names;
   for (size_t i = 0; i < anims.size(); ++i)
     names += (i ? ", " : "") + (anims[i].name.empty() ? std::to_string(i) : "'" + anims[i].name + "'");
-  fail(ErrorKind::Usage, doc.path + " has no animation '" + key + "'" +
-                             (anims.empty() ? " (it has none)" : "; it has " + names));
+  fail(ErrorKind::Usage,
+       doc.path + " has no animation '" + key + "'" + (anims.empty() ? " (it has none)" : "; it has " + names));
 }
 
 namespace {
@@ -52,7 +52,8 @@ struct Sampler {
 Sampler read_sampler(const GltfDocument& doc, int animation, int sampler_index) {
   const auto& anim = doc.model.animations[animation];
   const std::string label = doc.path + ": animation " + std::to_string(animation) +
-                            (anim.name.empty() ? "" : " '" + anim.name + "'") + " sampler " + std::to_string(sampler_index);
+                            (anim.name.empty() ? "" : " '" + anim.name + "'") + " sampler " +
+                            std::to_string(sampler_index);
   if (sampler_index < 0 || size_t(sampler_index) >= anim.samplers.size())
     fail(ErrorKind::Input, label + " does not exist");
   const auto& s = anim.samplers[sampler_index];
@@ -138,9 +139,12 @@ void apply_animation(const GltfDocument& doc, int animation, double time, std::v
                                  std::to_string(ch.target_node) + " (" + ch.target_path + ") has " +
                                  std::to_string(s.components) + " components, not " + std::to_string(want));
     const std::vector<double> v = sample(s, time, quat);
-    if (quat) p.rotation = glm::dquat(v[3], v[0], v[1], v[2]);
-    else if (ch.target_path == "translation") p.translation = {v[0], v[1], v[2]};
-    else p.scale = {v[0], v[1], v[2]};
+    if (quat)
+      p.rotation = glm::dquat(v[3], v[0], v[1], v[2]);
+    else if (ch.target_path == "translation")
+      p.translation = {v[0], v[1], v[2]};
+    else
+      p.scale = {v[0], v[1], v[2]};
   }
 }
 
@@ -158,8 +162,12 @@ void apply_pose_file(const GltfDocument& doc, const std::string& path, std::vect
   for (const auto& [name, r] : j["rotations"].items()) {
     int node = -1;
     for (size_t i = 0; i < doc.model.nodes.size(); ++i)
-      if (doc.model.nodes[i].name == name) { node = int(i); break; }
-    if (node < 0) fail(ErrorKind::Input, path + ": rotations['" + name + "']: no node of " + doc.path + " has that name");
+      if (doc.model.nodes[i].name == name) {
+        node = int(i);
+        break;
+      }
+    if (node < 0)
+      fail(ErrorKind::Input, path + ": rotations['" + name + "']: no node of " + doc.path + " has that name");
     glm::dquat q;
     try {
       if (r.contains("quaternion")) {
@@ -179,8 +187,10 @@ void apply_pose_file(const GltfDocument& doc, const std::string& path, std::vect
                                  " (give {\"axis\": [x,y,z], \"degrees\": d} or {\"quaternion\": [x,y,z,w]})");
     }
     NodePose& p = pose[node];
-    if (p.has_matrix) p.matrix = p.matrix * glm::mat4_cast(q);
-    else p.rotation = p.rotation * q;
+    if (p.has_matrix)
+      p.matrix = p.matrix * glm::mat4_cast(q);
+    else
+      p.rotation = p.rotation * q;
   }
 }
 

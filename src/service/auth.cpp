@@ -17,7 +17,8 @@ std::vector<std::string> load_tokens(const std::string& path) {
     const size_t b = line.find_last_not_of(" \t\r");
     const std::string t = line.substr(a, b - a + 1);
     if (t.size() < 16)
-      fail(ErrorKind::Usage, "--token-file " + path + ": a token is shorter than 16 characters; use a long random one " +
+      fail(ErrorKind::Usage, "--token-file " + path +
+                                 ": a token is shorter than 16 characters; use a long random one " +
                                  "(e.g. `openssl rand -hex 32`)");
     if (t.find_first_of(" \t") != std::string::npos)
       fail(ErrorKind::Usage, "--token-file " + path + ": a token contains a space; write one token per line");

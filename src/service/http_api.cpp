@@ -100,14 +100,14 @@ class Api {
     }
     if (r.state != JobState::Done) {
       std::string where = r.state == JobState::Queued ? "queued (position " + std::to_string(v->position) + ")"
-                                                       : "running (" + r.stage + ")";
+                                                      : "running (" + r.stage + ")";
       reply_error(res, 409, "not_done", "the job is " + where + "; poll GET /v1/binds/" + r.id + " until done");
       return;
     }
     const Artifact a = what == "result"   ? Artifact::Result
-                     : what == "report" ? Artifact::Report
-                     : what == "input"  ? Artifact::Input
-                                        : Artifact::Preview;
+                       : what == "report" ? Artifact::Report
+                       : what == "input"  ? Artifact::Input
+                                          : Artifact::Preview;
     const auto bytes = backend.artifact(r.id, a);
     if (!bytes) {
       if (a == Artifact::Preview)
@@ -123,7 +123,7 @@ class Api {
       res.set_header("Content-Disposition", "attachment; filename=\"" + safe_label(stem, "upload") + "-bound.glb\"");
     }
     res.status = 200;
-    res.set_content(*bytes, a == Artifact::Result ? "model/gltf-binary"
+    res.set_content(*bytes, a == Artifact::Result   ? "model/gltf-binary"
                             : a == Artifact::Report ? "application/json"
                             : a == Artifact::Input  ? "application/octet-stream"
                                                     : "image/png");
@@ -152,7 +152,7 @@ class Api {
     const uint64_t drain = drain_bytes();
     uint64_t total = 0;
     bool too_large = false, too_slow = false, too_many = false;
-    bool keep = true;  // store the bytes (false past the cap)
+    bool keep = true;            // store the bytes (false past the cap)
     auto take = [&](size_t n) {  // false: stop reading
       total += n;
       if (total > config.max_upload_bytes) too_large = true, keep = false;
@@ -181,11 +181,16 @@ class Api {
       });
     }
     metrics.bytes_in(total);
-    if (too_large) reply_early(res, 413, "too_large", too_large_message());
-    else if (too_slow) reply_early(res, 408, "too_slow", "the upload did not arrive within the server's upload timeout");
-    else if (too_many) reply_early(res, 400, "bad_upload", "more than 2000 parts in the upload");
-    else if (!ok) reply_early(res, 400, "bad_upload", "the request body could not be read (truncated or malformed)");
-    else return true;
+    if (too_large)
+      reply_early(res, 413, "too_large", too_large_message());
+    else if (too_slow)
+      reply_early(res, 408, "too_slow", "the upload did not arrive within the server's upload timeout");
+    else if (too_many)
+      reply_early(res, 400, "bad_upload", "more than 2000 parts in the upload");
+    else if (!ok)
+      reply_early(res, 400, "bad_upload", "the request body could not be read (truncated or malformed)");
+    else
+      return true;
     return false;
   }
 
@@ -259,10 +264,11 @@ class Api {
       const JobRecord& r = view.record;
       res.set_header("Location", "/v1/binds/" + r.id);
       if (existing) res.set_header("Idempotent-Replayed", "true");
-      reply_json(res, 202, {{"id", r.id},
-                            {"status", state_name(r.state)},
-                            {"position", view.position >= 0 ? nlohmann::json(view.position) : nlohmann::json()},
-                            {"links", {{"self", "/v1/binds/" + r.id}}}});
+      reply_json(res, 202,
+                 {{"id", r.id},
+                  {"status", state_name(r.state)},
+                  {"position", view.position >= 0 ? nlohmann::json(view.position) : nlohmann::json()},
+                  {"links", {{"self", "/v1/binds/" + r.id}}}});
     } catch (const QueueFull& e) {
       res.set_header("Retry-After", std::to_string(e.retry_after));
       reply_error(res, 429, "queue_full", e.what());
@@ -347,13 +353,14 @@ class Api {
       return;
     }
     if (req.path == "/")
-      return reply_json(res, 200, {{"service", "aiw"},
-                                   {"api", "/v1/binds"},
-                                   {"health", "/healthz"},
-                                   {"ready", "/readyz"},
-                                   {"metrics", "/metrics"},
-                                   {"docs", "docs/service.md"},
-                                   {"page", "no web page is installed (aiw serve --web-root DIR)"}});
+      return reply_json(res, 200,
+                        {{"service", "aiw"},
+                         {"api", "/v1/binds"},
+                         {"health", "/healthz"},
+                         {"ready", "/readyz"},
+                         {"metrics", "/metrics"},
+                         {"docs", "docs/service.md"},
+                         {"page", "no web page is installed (aiw serve --web-root DIR)"}});
     reply_error(res, 404, "not_found", "no file " + shown(req.path));
   }
 
@@ -409,16 +416,19 @@ void install_api(httplib::Server& server, JobBackend& backend, Metrics& metrics,
       std::rethrow_exception(ep);
     } catch (const std::exception& e) {
       what = e.what();
-    } catch (...) {
-    }
+    } catch (...) {}
     reply_error(res, 500, "internal", "internal error: " + what);
   });
   server.set_error_handler(httplib::Server::HandlerWithResponse([](const Request&, Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     const int s = res.status;
-    reply_error(res, s, s == 413 ? "too_large" : s == 404 ? "not_found" : s == 405 ? "method_not_allowed" : "bad_request",
-                s == 413 ? "the upload is larger than this server's limit" : "the request could not be served (HTTP " +
-                                                                                  std::to_string(s) + ")");
+    reply_error(res, s,
+                s == 413   ? "too_large"
+                : s == 404 ? "not_found"
+                : s == 405 ? "method_not_allowed"
+                           : "bad_request",
+                s == 413 ? "the upload is larger than this server's limit"
+                         : "the request could not be served (HTTP " + std::to_string(s) + ")");
     return httplib::Server::HandlerResponse::Handled;
   }));
 

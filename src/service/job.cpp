@@ -45,9 +45,7 @@ int http_status_of(const std::string& code) {
   return 500;  // output, internal, worker_lost
 }
 
-double unix_now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+double unix_now() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 nlohmann::json JobRecord::to_json() const {
   nlohmann::json j = {{"id", id},
@@ -68,8 +66,7 @@ nlohmann::json JobRecord::to_json() const {
                       {"idempotency_key", idempotency_key},
                       {"warnings", warnings},
                       {"bind_seconds", bind_seconds}};
-  if (failure)
-    j["error"] = {{"code", failure->code}, {"message", failure->message}, {"exit_code", failure->exit_code}};
+  if (failure) j["error"] = {{"code", failure->code}, {"message", failure->message}, {"exit_code", failure->exit_code}};
   return j;
 }
 
@@ -128,8 +125,7 @@ nlohmann::json JobRecord::api_json(int position, double now) const {
     j["links"] = {{"result", "/v1/binds/" + id + "/result"}, {"report", "/v1/binds/" + id + "/report"}};
     if (has_preview) j["links"]["preview"] = "/v1/binds/" + id + "/preview.png";
   }
-  if (failure)
-    j["error"] = {{"code", failure->code}, {"message", failure->message}, {"exit_code", failure->exit_code}};
+  if (failure) j["error"] = {{"code", failure->code}, {"message", failure->message}, {"exit_code", failure->exit_code}};
   return j;
 }
 

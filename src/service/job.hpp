@@ -12,7 +12,7 @@
 namespace aiw {
 
 enum class JobState { Queued, Running, Done, Failed, Cancelled };
-const char* state_name(JobState s);                      // queued | running | done | failed | cancelled
+const char* state_name(JobState s);  // queued | running | done | failed | cancelled
 std::optional<JobState> parse_state(const std::string& name);
 inline bool is_final(JobState s) { return s == JobState::Done || s == JobState::Failed || s == JobState::Cancelled; }
 
@@ -30,20 +30,20 @@ int http_status_of(const std::string& failure_code);
 struct JobRecord {
   std::string id;
   JobState state = JobState::Queued;
-  uint64_t seq = 0;                 // order of acceptance (the queue's order after a restart)
-  std::string stage;                // the running stage ("skin 0: anatomic distance for 22 bones ...")
-  double fraction = 0;              // of that stage, 0..1
+  uint64_t seq = 0;                               // order of acceptance (the queue's order after a restart)
+  std::string stage;                              // the running stage ("skin 0: anatomic distance for 22 bones ...")
+  double fraction = 0;                            // of that stage, 0..1
   double created = 0, started = 0, finished = 0;  // Unix seconds; 0: not yet
-  int attempts = 0;                 // times a worker started it (a restart or a lost worker re-runs it)
-  std::string worker;               // who runs or ran it
-  nlohmann::json options;           // JobOptions::to_json
-  bool anatomy = false;             // uploaded with an anatomy manifest
+  int attempts = 0;                               // times a worker started it (a restart or a lost worker re-runs it)
+  std::string worker;                             // who runs or ran it
+  nlohmann::json options;                         // JobOptions::to_json
+  bool anatomy = false;                           // uploaded with an anatomy manifest
   uint64_t input_bytes = 0, result_bytes = 0;
   bool has_preview = false;
   std::string idempotency_key;
   std::vector<std::string> warnings;
   std::optional<JobFailure> failure;
-  double bind_seconds = 0;          // the bind job's own wall time
+  double bind_seconds = 0;  // the bind job's own wall time
 
   // Everything, for the stores (from_json reads it back; throws on a record that is not one).
   nlohmann::json to_json() const;

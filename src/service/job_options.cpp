@@ -11,9 +11,9 @@
 namespace aiw {
 namespace {
 
-const std::vector<std::string> kKeys = {"resolution", "alpha",   "max-influences", "prune", "neighbors",
-                                        "include-joints", "exclude-joints", "disable-rules", "chain-sharpness",
-                                        "verify", "preview", "name"};
+const std::vector<std::string> kKeys = {"resolution",      "alpha",          "max-influences", "prune",
+                                        "neighbors",       "include-joints", "exclude-joints", "disable-rules",
+                                        "chain-sharpness", "verify",         "preview",        "name"};
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   fail(ErrorKind::Usage, "option " + key + ": " + what);
@@ -27,12 +27,12 @@ std::string allowed_list() {
 
 void check_known(const std::string& key) {
   if (std::find(kKeys.begin(), kKeys.end(), key) != kKeys.end()) return;
-  if (key == "threads" || key == "device")
-    bad(key, "is set by the server (aiw serve --" + key + "), not per job");
+  if (key == "threads" || key == "device") bad(key, "is set by the server (aiw serve --" + key + "), not per job");
   std::string hint;
   std::string dashed = key;
   std::replace(dashed.begin(), dashed.end(), '_', '-');
-  if (dashed != key && std::find(kKeys.begin(), kKeys.end(), dashed) != kKeys.end()) hint = " (did you mean " + dashed + "?)";
+  if (dashed != key && std::find(kKeys.begin(), kKeys.end(), dashed) != kKeys.end())
+    hint = " (did you mean " + dashed + "?)";
   fail(ErrorKind::Usage, "unknown option '" + key.substr(0, 60) + "'" + hint + "; options: " + allowed_list());
 }
 
@@ -47,7 +47,8 @@ std::string text_of(const std::string& key, const nlohmann::json& v) {
 long long integer(const std::string& key, const std::string& s, long long lo, long long hi) {
   long long x = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || end != s.data() + s.size() || s.empty()) bad(key, "'" + s.substr(0, 40) + "' is not an integer");
+  if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+    bad(key, "'" + s.substr(0, 40) + "' is not an integer");
   if (x < lo || x > hi) bad(key, std::to_string(x) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
   return x;
 }
@@ -99,8 +100,8 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
   if (key == "resolution") {
     o.bind.resolution = int(integer(key, s, 8, 2048));
     if (o.bind.resolution > max_resolution)
-      bad(key, std::to_string(o.bind.resolution) + " is above this server's limit of " + std::to_string(max_resolution) +
-                   " (aiw serve --max-resolution)");
+      bad(key, std::to_string(o.bind.resolution) + " is above this server's limit of " +
+                   std::to_string(max_resolution) + " (aiw serve --max-resolution)");
   } else if (key == "alpha") {
     o.bind.weights.alpha = real(key, s, 0.0, 1.0);
   } else if (key == "max-influences") {
@@ -126,18 +127,25 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
 
 std::string safe_label(const std::string& name, const std::string& fallback) {
   std::string out;
-  for (char c : name.substr(0, 100)) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+  for (char c : name.substr(0, 100))
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
   if (out.empty() || out[0] == '.') out = fallback;
   return out;
 }
 
 nlohmann::json JobOptions::to_json() const {
-  return {{"resolution", bind.resolution},       {"alpha", bind.weights.alpha},
-          {"max-influences", bind.weights.max_influences}, {"prune", bind.weights.prune},
-          {"neighbors", bind.neighbors},         {"include-joints", bind.joints.include},
-          {"exclude-joints", bind.joints.exclude}, {"disable-rules", disabled_rules},
-          {"chain-sharpness", bind.joints.rules.chain_power}, {"verify", verify},
-          {"preview", preview},                  {"name", name}};
+  return {{"resolution", bind.resolution},
+          {"alpha", bind.weights.alpha},
+          {"max-influences", bind.weights.max_influences},
+          {"prune", bind.weights.prune},
+          {"neighbors", bind.neighbors},
+          {"include-joints", bind.joints.include},
+          {"exclude-joints", bind.joints.exclude},
+          {"disable-rules", disabled_rules},
+          {"chain-sharpness", bind.joints.rules.chain_power},
+          {"verify", verify},
+          {"preview", preview},
+          {"name", name}};
 }
 
 JobOptions parse_job_options(const std::multimap<std::string, std::string>& params, const nlohmann::json* object,
@@ -152,7 +160,8 @@ JobOptions parse_job_options(const std::multimap<std::string, std::string>& para
     apply(o, key, {it->second}, max_resolution);
   }
   if (object && !object->is_null()) {
-    if (!object->is_object()) fail(ErrorKind::Usage, "the options part must be a JSON object {\"resolution\": 128, ...}");
+    if (!object->is_object())
+      fail(ErrorKind::Usage, "the options part must be a JSON object {\"resolution\": 128, ...}");
     for (const auto& [key, value] : object->items()) {
       check_known(key);
       if (seen.count(key)) bad(key, "is given both as a query parameter and in the options part");

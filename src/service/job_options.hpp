@@ -18,10 +18,10 @@
 namespace aiw {
 
 struct JobOptions {
-  BindOptions bind;            // resolution, neighbors, weights, joints (threads and gpu are the worker's)
+  BindOptions bind;  // resolution, neighbors, weights, joints (threads and gpu are the worker's)
   bool verify = false;
   std::string preview = "auto";
-  std::string name = "upload.glb";  // the input's label in messages and the report (letters, digits, . _ -)
+  std::string name = "upload.glb";          // the input's label in messages and the report (letters, digits, . _ -)
   std::vector<std::string> disabled_rules;  // "disable-rules", as given (bind.joints.rules has them applied)
 
   nlohmann::json to_json() const;  // every key, as parse_job_options reads them back

@@ -38,7 +38,8 @@ JobStore::JobStore(const std::string& dir) : dir_(dir) {
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "jobs", ec);
   if (ec || !fs::is_directory(fs::path(dir) / "jobs", ec))
-    fail(ErrorKind::Output, "cannot create the job store " + dir + "/jobs: " + ec.message() + "; choose another --store");
+    fail(ErrorKind::Output,
+         "cannot create the job store " + dir + "/jobs: " + ec.message() + "; choose another --store");
 }
 
 std::string JobStore::job_dir(const std::string& id) const {

@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "core/error.hpp"
-#include "vk/vk_context.hpp"
 #include "service/job_id.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 
@@ -90,7 +90,8 @@ std::pair<JobView, bool> LocalBackend::submit(Submission s) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!s.idempotency_key.empty()) {
       const auto known = idempotency_.find(s.idempotency_key);
-      if (known != idempotency_.end() && jobs_.count(known->second)) return {view_locked(jobs_.at(known->second)), true};
+      if (known != idempotency_.end() && jobs_.count(known->second))
+        return {view_locked(jobs_.at(known->second)), true};
     }
     if (int(queue_.size()) >= config_.max_queue) {
       const double per_job = mean_bind_s_ > 0 ? mean_bind_s_ : 10.0;
@@ -283,7 +284,8 @@ void LocalBackend::finish(const std::string& id, const BindJobResult& result) {
     r.state = JobState::Cancelled;
   } else {
     r.state = JobState::Failed;
-    r.failure = failure_of(result.error->kind, (result.error->unexpected ? "internal error: " : "") + result.error->message);
+    r.failure =
+        failure_of(result.error->kind, (result.error->unexpected ? "internal error: " : "") + result.error->message);
   }
   try {
     save(r);
@@ -292,7 +294,8 @@ void LocalBackend::finish(const std::string& id, const BindJobResult& result) {
   }
   if (config_.metrics) config_.metrics->job_finished(state_name(r.state), result.seconds > 0 ? result.seconds : -1);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (r.state == JobState::Done) mean_bind_s_ = mean_bind_s_ > 0 ? 0.8 * mean_bind_s_ + 0.2 * r.bind_seconds : r.bind_seconds;
+  if (r.state == JobState::Done)
+    mean_bind_s_ = mean_bind_s_ > 0 ? 0.8 * mean_bind_s_ + 0.2 * r.bind_seconds : r.bind_seconds;
   jobs_.at(id).record = r;
 }
 

@@ -26,9 +26,9 @@ struct LocalConfig {
   int max_queue = 64;
   double job_timeout_s = 600;
   double result_ttl_s = 86400;
-  int threads = 0;                      // CPU threads per bind (0: all cores)
-  int max_resolution = 1024;            // re-checks stored options on restart
-  int max_attempts = 3;                 // server stops while running a job before it fails
+  int threads = 0;            // CPU threads per bind (0: all cores)
+  int max_resolution = 1024;  // re-checks stored options on restart
+  int max_attempts = 3;       // server stops while running a job before it fails
   Metrics* metrics = nullptr;
   bool quiet = false;
 };

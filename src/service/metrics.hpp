@@ -30,8 +30,8 @@ class Metrics {
 
  private:
   mutable std::mutex mutex_;
-  std::vector<double> bounds_;          // histogram bucket upper bounds, seconds
-  std::vector<uint64_t> buckets_;       // cumulative counts are made when rendering
+  std::vector<double> bounds_;     // histogram bucket upper bounds, seconds
+  std::vector<uint64_t> buckets_;  // cumulative counts are made when rendering
   double seconds_sum_ = 0;
   uint64_t seconds_count_ = 0;
   std::map<std::string, uint64_t> finished_;  // final state -> count

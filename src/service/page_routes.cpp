@@ -29,17 +29,20 @@ bool had_weights(const GltfDocument& doc) {
 // The compare figures of a done job, or an error answer.
 void compare(JobBackend& backend, const std::string& id, httplib::Response& res) {
   const auto view = is_job_id(id) ? backend.find(id) : std::nullopt;
-  if (!view) return reply_error(res, 404, "not_found", "no job " + id.substr(0, 40) + " (unknown, or its results expired)");
+  if (!view)
+    return reply_error(res, 404, "not_found", "no job " + id.substr(0, 40) + " (unknown, or its results expired)");
   if (view->record.state != JobState::Done)
-    return reply_error(res, 409, "not_done", "the job is " + std::string(state_name(view->record.state)) +
-                                                 "; it has figures to compare once it is done");
+    return reply_error(
+        res, 409, "not_done",
+        "the job is " + std::string(state_name(view->record.state)) + "; it has figures to compare once it is done");
   const auto input = backend.artifact(id, Artifact::Input);
   const auto result = backend.artifact(id, Artifact::Result);
   if (!input || !result) return reply_error(res, 404, "not_found", "the job's upload or result is gone (expired)");
   const std::string name = view->record.options.value("name", "upload.glb");
   const GltfDocument a = load_gltf_bytes(*input, name);
   if (!had_weights(a))
-    return reply_error(res, 404, "no_weights", name + " had no weights of its own (no JOINTS_0/WEIGHTS_0): nothing to compare with");
+    return reply_error(res, 404, "no_weights",
+                       name + " had no weights of its own (no JOINTS_0/WEIGHTS_0): nothing to compare with");
   const GltfDocument b = load_gltf_bytes(*result, "the result");
   const CompareOptions options;
   nlohmann::json j = compare_weights(a, b, options).to_json();

@@ -3,9 +3,9 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "vk/vk_context.hpp"
 #include "service/job_id.hpp"
 #include "service/redis_keys.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 

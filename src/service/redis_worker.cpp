@@ -7,11 +7,11 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "vk/vk_context.hpp"
 #include "service/job_id.hpp"
 #include "service/job_runner.hpp"
 #include "service/redis_backend.hpp"
 #include "service/redis_keys.hpp"
+#include "vk/vk_context.hpp"
 
 namespace aiw {
 
@@ -83,9 +83,9 @@ class Worker {
       if (!stopping) handle(e);
     while (!stopping) {
       try {
-        const RedisValue claimed = redis.command({"XAUTOCLAIM", keys::kQueue, keys::kGroup, name,
-                                                  std::to_string(int64_t(config.visibility_timeout_s * 1000)), "0-0",
-                                                  "COUNT", "1"});
+        const RedisValue claimed =
+            redis.command({"XAUTOCLAIM", keys::kQueue, keys::kGroup, name,
+                           std::to_string(int64_t(config.visibility_timeout_s * 1000)), "0-0", "COUNT", "1"});
         const std::vector<Entry> taken = entries_of(claimed[1]);
         if (!taken.empty()) {
           log("took over job " + taken[0].job_id + " (its worker stopped sending heartbeats)");
@@ -137,15 +137,16 @@ class Worker {
     const long long n = deliveries(e);
     if (n > config.max_attempts) {
       log("job " + e.job_id + " was delivered " + std::to_string(n) + " times: failing it");
-      finish(e, BindJobResult{}, JobFailure{"worker_lost",
-                                            "the job stopped " + std::to_string(n - 1) +
-                                                " workers (killed, crashed or lost while binding it); it is not run again",
-                                            int(ErrorKind::Internal)},
+      finish(e, BindJobResult{},
+             JobFailure{"worker_lost",
+                        "the job stopped " + std::to_string(n - 1) +
+                            " workers (killed, crashed or lost while binding it); it is not run again",
+                        int(ErrorKind::Internal)},
              "failed");
       return;
     }
-    const RedisValue took = redis.command({"EVAL", kTakeScript, "2", keys::job(e.job_id), keys::kQueued, name,
-                                           std::to_string(unix_now()), e.job_id});
+    const RedisValue took = redis.command(
+        {"EVAL", kTakeScript, "2", keys::job(e.job_id), keys::kQueued, name, std::to_string(unix_now()), e.job_id});
     if (took.integer != 1) return ack(e);  // cancelled, finished or expired meanwhile
     struct Busy {
       std::atomic<int>& n;
@@ -200,19 +201,26 @@ class Worker {
     const bool cancelled = result.error && result.error->kind == ErrorKind::Cancelled;
     if (cancelled && stopping && !timed_out) return requeue(e);
     if (cancelled && timed_out)
-      return finish(e, result, JobFailure{"timeout", "the bind ran longer than the worker's job timeout (" +
-                                                         std::to_string(int(config.job_timeout_s)) + " s); lower the resolution",
-                                          int(ErrorKind::Cancelled)}, "failed");
+      return finish(e, result,
+                    JobFailure{"timeout",
+                               "the bind ran longer than the worker's job timeout (" +
+                                   std::to_string(int(config.job_timeout_s)) + " s); lower the resolution",
+                               int(ErrorKind::Cancelled)},
+                    "failed");
     if (cancelled) return finish(e, result, std::nullopt, "cancelled");
     if (result.error)
-      return finish(e, result,
-                    failure_of(result.error->kind, (result.error->unexpected ? "internal error: " : "") + result.error->message),
-                    "failed");
+      return finish(
+          e, result,
+          failure_of(result.error->kind, (result.error->unexpected ? "internal error: " : "") + result.error->message),
+          "failed");
     if (result.glb.size() + result.preview_png.size() > config.max_result_bytes)
-      return finish(e, result, JobFailure{"output", "the result (" + std::to_string(result.glb.size() >> 20) +
-                                                        " MiB) is larger than the queue's result cap of " +
-                                                        std::to_string(config.max_result_bytes >> 20) + " MiB",
-                                          int(ErrorKind::Output)}, "failed");
+      return finish(e, result,
+                    JobFailure{"output",
+                               "the result (" + std::to_string(result.glb.size() >> 20) +
+                                   " MiB) is larger than the queue's result cap of " +
+                                   std::to_string(config.max_result_bytes >> 20) + " MiB",
+                               int(ErrorKind::Output)},
+                    "failed");
     finish(e, result, std::nullopt, "done");
   }
 

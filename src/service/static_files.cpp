@@ -20,12 +20,20 @@ bool safe_segment(const std::string& s) {
 }
 
 std::string content_type_of(const std::string& ext) {
-  static const std::map<std::string, std::string> types = {
-      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"}, {".png", "image/png"}, {".jpg", "image/jpeg"}, {".svg", "image/svg+xml"},
-      {".ico", "image/x-icon"}, {".glb", "model/gltf-binary"}, {".wasm", "application/wasm"},
-      {".txt", "text/plain; charset=utf-8"}, {".map", "application/json"}, {".woff2", "font/woff2"}};
+  static const std::map<std::string, std::string> types = {{".html", "text/html; charset=utf-8"},
+                                                           {".js", "text/javascript; charset=utf-8"},
+                                                           {".mjs", "text/javascript; charset=utf-8"},
+                                                           {".css", "text/css; charset=utf-8"},
+                                                           {".json", "application/json"},
+                                                           {".png", "image/png"},
+                                                           {".jpg", "image/jpeg"},
+                                                           {".svg", "image/svg+xml"},
+                                                           {".ico", "image/x-icon"},
+                                                           {".glb", "model/gltf-binary"},
+                                                           {".wasm", "application/wasm"},
+                                                           {".txt", "text/plain; charset=utf-8"},
+                                                           {".map", "application/json"},
+                                                           {".woff2", "font/woff2"}};
   const auto it = types.find(ext);
   return it == types.end() ? "application/octet-stream" : it->second;
 }

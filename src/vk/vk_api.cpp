@@ -50,8 +50,8 @@ void load_vulkan_instance_commands(VkInstance instance) {
   static std::once_flag once;
   static std::string missing;
   std::call_once(once, [instance] {
-#define AIW_VK_LOAD(name)                                                          \
-  name = reinterpret_cast<PFN_##name>(vkGetInstanceProcAddr(instance, #name));   \
+#define AIW_VK_LOAD(name)                                                      \
+  name = reinterpret_cast<PFN_##name>(vkGetInstanceProcAddr(instance, #name)); \
   if (!name && missing.empty()) missing = #name;
     AIW_VK_INSTANCE_COMMANDS(AIW_VK_LOAD)
 #undef AIW_VK_LOAD

@@ -14,6 +14,8 @@
 
 #include <string>
 
+// The two command lists are packed by hand (clang-format 14 folds X-macro lists badly).
+// clang-format off
 // The commands loaded before an instance exists (vkGetInstanceProcAddr(nullptr, ...)).
 #define AIW_VK_GLOBAL_COMMANDS(X) \
   X(vkCreateInstance)             \
@@ -40,6 +42,7 @@
   X(vkGetPhysicalDeviceQueueFamilyProperties) X(vkGetQueryPoolResults) X(vkMapMemory) X(vkQueueSubmit)      \
   X(vkResetCommandBuffer) X(vkResetDescriptorPool) X(vkResetFences) X(vkUnmapMemory)                        \
   X(vkUpdateDescriptorSets) X(vkWaitForFences)
+// clang-format on
 
 #define AIW_VK_DECLARE(name) extern PFN_##name name;
 extern PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr;

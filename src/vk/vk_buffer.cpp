@@ -38,7 +38,8 @@ Buffer::Buffer(VulkanContext& ctx, uint64_t bytes, MemoryUse use, const std::str
   if (bytes == 0) fail(ErrorKind::Internal, "buffer '" + name + "' of 0 bytes");
   const DeviceInfo& info = ctx.info();
   if (info.max_memory_allocation_size && bytes > info.max_memory_allocation_size)
-    fail(ErrorKind::Device, "the GPU buffer '" + name + "' needs " + mib(bytes) + ", more than the device allows in one allocation (" +
+    fail(ErrorKind::Device, "the GPU buffer '" + name + "' needs " + mib(bytes) +
+                                ", more than the device allows in one allocation (" +
                                 mib(info.max_memory_allocation_size) + "); lower the resolution");
   VkBufferCreateInfo bci{};
   bci.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
@@ -131,8 +132,9 @@ void Buffer::release() noexcept {
 
 void Buffer::check_range(uint64_t bytes, uint64_t offset, const char* what) const {
   if (!buffer_ || offset > size_ || bytes > size_ - offset)
-    fail(ErrorKind::Internal, std::string(what) + " of " + std::to_string(bytes) + " bytes at " + std::to_string(offset) +
-                                  " outside the GPU buffer '" + name_ + "' of " + std::to_string(size_) + " bytes");
+    fail(ErrorKind::Internal, std::string(what) + " of " + std::to_string(bytes) + " bytes at " +
+                                  std::to_string(offset) + " outside the GPU buffer '" + name_ + "' of " +
+                                  std::to_string(size_) + " bytes");
 }
 
 void Buffer::upload(const void* data, uint64_t bytes, uint64_t offset) {

@@ -6,8 +6,7 @@ namespace aiw {
 std::string vk_result_name(VkResult result) {
   switch (result) {
 #define AIW_VK_NAME(x) \
-  case x:              \
-    return #x;
+  case x: return #x;
     AIW_VK_NAME(VK_SUCCESS)
     AIW_VK_NAME(VK_NOT_READY)
     AIW_VK_NAME(VK_TIMEOUT)
@@ -32,8 +31,7 @@ std::string vk_result_name(VkResult result) {
     AIW_VK_NAME(VK_ERROR_FRAGMENTATION)
     AIW_VK_NAME(VK_ERROR_INVALID_OPAQUE_CAPTURE_ADDRESS)
 #undef AIW_VK_NAME
-    default:
-      return "VkResult " + std::to_string(int(result));
+    default: return "VkResult " + std::to_string(int(result));
   }
 }
 

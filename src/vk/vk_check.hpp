@@ -19,12 +19,9 @@ std::string vk_result_name(VkResult result);
 class VulkanError : public Error {
  public:
   VulkanError(VkResult result, const std::string& expression, const char* file, int line)
-      : Error(ErrorKind::Device, "Vulkan call failed with " + vk_result_name(result) + ": " + expression + " (" +
-                                     file + ":" + std::to_string(line) + ")"),
-        result_(result),
-        expression_(expression),
-        file_(file),
-        line_(line) {}
+      : Error(ErrorKind::Device, "Vulkan call failed with " + vk_result_name(result) + ": " + expression + " (" + file +
+                                     ":" + std::to_string(line) + ")"),
+        result_(result), expression_(expression), file_(file), line_(line) {}
   VkResult result() const { return result_; }
   const std::string& expression() const { return expression_; }
   const std::string& file() const { return file_; }
@@ -39,8 +36,8 @@ class VulkanError : public Error {
 
 }  // namespace aiw
 
-#define AIW_VK_CHECK(expr)                                                    \
-  do {                                                                        \
-    const VkResult aiw_vk_result_ = (expr);                                   \
+#define AIW_VK_CHECK(expr)                                                                       \
+  do {                                                                                           \
+    const VkResult aiw_vk_result_ = (expr);                                                      \
     if (aiw_vk_result_ < 0) throw ::aiw::VulkanError(aiw_vk_result_, #expr, __FILE__, __LINE__); \
   } while (0)

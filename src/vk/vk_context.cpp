@@ -63,8 +63,8 @@ bool has_instance_extension(const char* layer, const char* name) {
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                              VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                              void* user) {
+                                              VkDebugUtilsMessageTypeFlagsEXT,
+                                              const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   static_cast<VulkanContext*>(user)->on_message(severity, data && data->pMessage ? data->pMessage : "(no text)");
   return VK_FALSE;
 }
@@ -111,8 +111,8 @@ std::string DeviceInfo::summary() const {
     << "  maxComputeWorkGroupCount " << max_workgroup_count[0] << " x " << max_workgroup_count[1] << " x "
     << max_workgroup_count[2] << ", size " << max_workgroup_size[0] << " x " << max_workgroup_size[1] << " x "
     << max_workgroup_size[2] << ", invocations " << max_workgroup_invocations << "\n"
-    << "  shared memory " << max_shared_memory << " B, push constants " << max_push_constants
-    << " B, subgroup size " << subgroup_size << ", timestamp period " << timestamp_period_ns << " ns\n";
+    << "  shared memory " << max_shared_memory << " B, push constants " << max_push_constants << " B, subgroup size "
+    << subgroup_size << ", timestamp period " << timestamp_period_ns << " ns\n";
   for (size_t i = 0; i < heaps.size(); ++i)
     s << "  heap " << i << ": " << (heaps[i].size >> 20) << " MiB" << (heaps[i].device_local ? " device-local" : "")
       << "\n";
@@ -125,7 +125,8 @@ namespace {
 VkDebugUtilsMessengerCreateInfoEXT messenger_create_info(void* user_data) {
   VkDebugUtilsMessengerCreateInfoEXT info{};
   info.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
-  info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  info.messageSeverity =
+      VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                      VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
   info.pfnUserCallback = debug_callback;
@@ -144,7 +145,8 @@ VkInstance create_instance(bool validation, VkDebugUtilsMessengerCreateInfoEXT& 
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
-  const bool features_ext = validation && has_instance_extension(kValidationLayer, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+  const bool features_ext =
+      validation && has_instance_extension(kValidationLayer, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
   if (features_ext) extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
   VkApplicationInfo app{};
   app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
@@ -199,8 +201,8 @@ std::pair<VkPhysicalDevice, uint32_t> choose_device(VkInstance instance, const s
   if (!best.first) {
     if (devices.empty()) fail(ErrorKind::Device, "Vulkan found no device; " + vulkan_install_hint());
     fail(ErrorKind::Device, "no Vulkan 1.2 device with a compute queue" +
-                                (wanted.empty() ? std::string() : " whose name contains '" + wanted + "'") +
-                                " among " + seen + (wanted.empty() ? "; " + vulkan_install_hint() : ""));
+                                (wanted.empty() ? std::string() : " whose name contains '" + wanted + "'") + " among " +
+                                seen + (wanted.empty() ? "; " + vulkan_install_hint() : ""));
   }
   return best;
 }
@@ -243,7 +245,8 @@ DeviceInfo device_info(VkPhysicalDevice physical, uint32_t queue_family, VkPhysi
   info.timestamp_period_ns = fam[queue_family].timestampValidBits > 0 ? double(L.timestampPeriod) : 0.0;
   vkGetPhysicalDeviceMemoryProperties(physical, &memory);
   for (uint32_t i = 0; i < memory.memoryHeapCount; ++i)
-    info.heaps.push_back({memory.memoryHeaps[i].size, (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0});
+    info.heaps.push_back(
+        {memory.memoryHeaps[i].size, (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0});
   return info;
 }
 
@@ -358,9 +361,10 @@ const ComputePipeline& VulkanContext::pipeline(const ShaderCode& code, uint32_t 
   for (uint32_t v : specialization) key.append("/").append(std::to_string(v));
   auto it = pipelines_.find(key);
   if (it == pipelines_.end())
-    it = pipelines_
-             .emplace(key, std::make_unique<ComputePipeline>(*this, code, bindings, push_constant_bytes, specialization))
-             .first;
+    it =
+        pipelines_
+            .emplace(key, std::make_unique<ComputePipeline>(*this, code, bindings, push_constant_bytes, specialization))
+            .first;
   const ComputePipeline& p = *it->second;
   if (p.binding_count() != bindings || p.push_constant_bytes() != push_constant_bytes)
     fail(ErrorKind::Internal, std::string("pipeline ") + code.name + " requested with a different layout");
@@ -421,8 +425,7 @@ bool vulkan_available(std::string* reason) {
 void VulkanContext::track_allocation(int64_t delta) {
   const uint64_t now = allocated_.fetch_add(uint64_t(delta)) + uint64_t(delta);
   uint64_t peak = peak_allocated_.load();
-  while (now > peak && !peak_allocated_.compare_exchange_weak(peak, now)) {
-  }
+  while (now > peak && !peak_allocated_.compare_exchange_weak(peak, now)) {}
 }
 
 }  // namespace aiw

@@ -16,13 +16,13 @@
 #pragma once
 #include "vk/vk_api.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <atomic>
 #include <vector>
 
 namespace aiw {
@@ -37,8 +37,8 @@ struct ShaderCode {
 };
 
 struct ContextOptions {
-  bool validation = false;  // Khronos validation layer + messenger; messages are counted (see below)
-  std::string device_name;  // substring of the device name; empty: $AIW_VK_DEVICE, or the best device
+  bool validation = false;     // Khronos validation layer + messenger; messages are counted (see below)
+  std::string device_name;     // substring of the device name; empty: $AIW_VK_DEVICE, or the best device
   bool force_staging = false;  // copy through staging buffers even where device memory is host-visible (tests)
 };
 
@@ -62,8 +62,8 @@ struct DeviceInfo {
   uint32_t max_push_constants = 0;
   uint32_t subgroup_size = 0;
   double timestamp_period_ns = 0;  // 0: the queue has no timestamps
-  bool shader_int64 = false;    // enabled at device creation when supported
-  bool shader_float64 = false;  // enabled at device creation when supported
+  bool shader_int64 = false;       // enabled at device creation when supported
+  bool shader_float64 = false;     // enabled at device creation when supported
   std::vector<MemoryHeapInfo> heaps;
 
   std::string summary() const;  // several lines, for logs and test output

@@ -51,7 +51,8 @@ ComputePipeline::ComputePipeline(VulkanContext& ctx, const ShaderCode& code, uin
                                 std::to_string(local_size_[1]) + "x" + std::to_string(local_size_[2]) +
                                 " is larger than the device allows");
   if (push_bytes > info.max_push_constants)
-    fail(ErrorKind::Device, "shader " + name_ + ": " + std::to_string(push_bytes) + " bytes of push constants, the device allows " +
+    fail(ErrorKind::Device, "shader " + name_ + ": " + std::to_string(push_bytes) +
+                                " bytes of push constants, the device allows " +
                                 std::to_string(info.max_push_constants));
   if (bindings > kMaxBindings) fail(ErrorKind::Internal, "shader " + name_ + ": too many bindings");
   VkDevice dev = ctx.device();
@@ -186,8 +187,8 @@ VkDescriptorSet CommandRecorder::allocate_set(VkDescriptorSetLayout layout) {
 void CommandRecorder::bind(const ComputePipeline& p, std::initializer_list<BufferRange> bindings, const void* push,
                            uint32_t push_bytes) {
   if (bindings.size() != p.binding_count())
-    fail(ErrorKind::Internal, "shader " + p.name() + " takes " + std::to_string(p.binding_count()) + " buffers, given " +
-                                  std::to_string(bindings.size()));
+    fail(ErrorKind::Internal, "shader " + p.name() + " takes " + std::to_string(p.binding_count()) +
+                                  " buffers, given " + std::to_string(bindings.size()));
   if (push_bytes != p.push_constant_bytes())
     fail(ErrorKind::Internal, "shader " + p.name() + " takes " + std::to_string(p.push_constant_bytes()) +
                                   " bytes of push constants, given " + std::to_string(push_bytes));
@@ -201,7 +202,8 @@ void CommandRecorder::bind(const ComputePipeline& p, std::initializer_list<Buffe
       fail(ErrorKind::Internal, "shader " + p.name() + ": binding outside the buffer '" + b.name() + "'");
     if (bytes > info.max_storage_buffer_range)
       fail(ErrorKind::Device, "shader " + p.name() + ": the buffer '" + b.name() + "' binds " +
-                                  std::to_string(bytes >> 20) + " MiB, more than the device's storage-buffer range of " +
+                                  std::to_string(bytes >> 20) +
+                                  " MiB, more than the device's storage-buffer range of " +
                                   std::to_string(info.max_storage_buffer_range >> 20) + " MiB");
     if (info.min_storage_buffer_offset_alignment && r.offset % info.min_storage_buffer_offset_alignment != 0)
       fail(ErrorKind::Internal, "shader " + p.name() + ": misaligned binding offset into '" + b.name() + "'");
@@ -273,10 +275,10 @@ void CommandRecorder::barrier() {
   mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
                      VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
-  vkCmdPipelineBarrier(cb_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                           VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
-                       0, 1, &mb, 0, nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(
+      cb_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1,
+      &mb, 0, nullptr, 0, nullptr);
 }
 
 void CommandRecorder::timestamp() {
