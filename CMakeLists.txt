@@ -145,6 +145,9 @@ if(AIW_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME long_functions COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/long_functions.py
            ${CMAKE_SOURCE_DIR}/src)
+  # The README's Layout section names every folder of the tree (tools/check_layout.py).
+  add_test(NAME readme_layout COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/check_layout.py
+           ${CMAKE_SOURCE_DIR})
   # Every C++ file is formatted as .clang-format says (tools/check_format.sh; clang-format-14 from setup.sh).
   find_program(AIW_CLANG_FORMAT clang-format-14)
   if(AIW_CLANG_FORMAT)
