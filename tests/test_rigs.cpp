@@ -3,11 +3,13 @@
 // whose joints lie outside its mesh, broken stored weights. Each test asserts that the part's vertices go to the
 // joint an artist would give them (their dominant joint).
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <functional>
 #include <map>
 
 #include "io/gltf_io.hpp"
 #include "pipeline/chain_weights.hpp"
+#include "pipeline/end_blends.hpp"
 #include "pipeline/skin_groups.hpp"
 #include "test_characters.hpp"
 #include "test_util.hpp"
@@ -192,4 +194,93 @@ TEST_CASE("rigs: between bones far apart in the skeleton the stronger side takes
   CHECK(w[0].weight[0] + w[0].weight[1] == Approx(1.0f));
   CHECK(w[1].weight[0] == knee.weight[0]);  // neighbours in the skeleton: unchanged
   CHECK(w[1].weight[1] == knee.weight[1]);
+}
+
+namespace {
+
+// How many vertices of part `prim` for which `where` holds carry any weight of joint `name`.
+int influenced_by(const GltfDocument& doc, size_t prim, const std::string& name,
+                  const std::function<bool(const glm::vec3&)>& where) {
+  const SkinnedPrimitive& p = doc.primitives[prim];
+  int n = 0;
+  for (size_t v = 0; v < p.positions.size(); ++v) {
+    bool any = false;
+    for (int k = 0; k < 8; ++k)
+      any = any ||
+            (p.original_weights[v][k] > 0 && doc.skins[size_t(p.skin)].joints[p.original_joints[v][k]].name == name);
+    n += where(p.positions[v]) && any;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("rigs: a head as wide as it is long blends with the neck only, not the chest (end-blends)", "[rigs]") {
+  // hips -> chest -> neck -> head (a leaf: no joint below it, its tip at the crown); the neck is short, so the
+  // chest's bone ends close below the wide head and Eq. 2 alone leaves the chest a share of the head's sides.
+  Character c;
+  const int hips = c.add("Hips", -1, {0, 0, 0});
+  const int chest = c.add("Chest", hips, {0, 3, 0});
+  const int neck = c.add("Neck", chest, {0, 6, 0});
+  const int head = c.add("Head", neck, {0, 6.6, 0});
+  c.add("Head_end", head, {0, 9.5, 0});
+  c.skins = {{hips, chest, neck, head}};
+  c.parts = {box_part({-1, 0, -1}, {1, 6.2f, 1}, 8, 0), box_part({-2.5f, 6.2f, -2.5f}, {2.5f, 9.5f, 2.5f}, 8, 0)};
+  test::TempDir dir("aiw-rigs");
+  const auto above_neck = [](const glm::vec3& p) { return p.y > 6.9; };
+  const GltfDocument doc = bind_character(c, dir);
+  const auto top = dominant_counts(doc, 1, above_neck);
+  CHECK(top == std::map<std::string, int>{{"Head", top.empty() ? -1 : top.begin()->second}});
+  CHECK(influenced_by(doc, 1, "Chest", above_neck) == 0);
+  test::TempDir off_dir("aiw-rigs");
+  const GltfDocument off = bind_character(c, off_dir, "--disable-rules end-blends");
+  CHECK(dominant_counts(off, 1, above_neck) == top);
+  CHECK(influenced_by(off, 1, "Chest", above_neck) > 0);  // the rule is what removes the chest from the head
+}
+
+TEST_CASE("rigs: end-blends drops a grandparent's tail only at a chain's end, between the chain's own bones",
+          "[rigs]") {
+  // root -> chest -> neck -> head, root -> arm: bones chest 0, neck 1, head 2, arm 3
+  Skin s;
+  for (const auto& [name, parent] :
+       std::vector<std::pair<std::string, int>>{{"root", -1}, {"chest", 0}, {"neck", 1}, {"head", 2}, {"arm", 0}}) {
+    SkinJoint j;
+    j.name = name;
+    j.parent = parent;
+    s.joints.push_back(j);
+  }
+  auto vertex = [](std::vector<uint16_t> bones, std::vector<float> w) {
+    VertexWeights v;
+    v.count = int(bones.size());
+    for (size_t i = 0; i < bones.size(); ++i) v.bone[i] = bones[i], v.weight[i] = w[i];
+    return v;
+  };
+  std::vector<VertexWeights> w = {
+      vertex({2, 1, 0}, {0.5f, 0.3f, 0.2f}),  // head, neck, chest: the chest goes
+      vertex({2, 0, 1}, {0.5f, 0.3f, 0.2f}),  // the chest above the neck's share: kept
+      vertex({2, 3, 0}, {0.5f, 0.3f, 0.2f}),  // no neck between head and chest: kept
+      vertex({1, 2, 0}, {0.5f, 0.3f, 0.2f}),  // the neck has a bone below it: not a chain's end
+  };
+  const std::vector<VertexWeights> before = w;
+  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}, 1.0) == 1);  // the tails alone
+  REQUIRE(w[0].count == 2);
+  CHECK(w[0].bone[0] == 2);
+  CHECK(w[0].bone[1] == 1);
+  CHECK(w[0].weight[0] == Approx(0.625));
+  CHECK(w[0].weight[0] + w[0].weight[1] == Approx(1.0));
+  for (size_t i = 1; i < w.size(); ++i) {
+    CHECK(w[i].count == 3);
+    CHECK(w[i].weight == before[i].weight);
+  }
+  // with the default sharpness: the head lost a tail, so it is a wide end, and its vertices on its own chain
+  // (the first two) are sharpened; the one with the arm's share and the neck's vertex are not
+  w = before;
+  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}) == 2);
+  const double a = std::pow(0.625, kEndSharpness), b = std::pow(0.375, kEndSharpness);
+  CHECK(w[0].weight[0] == Approx(a / (a + b)));
+  CHECK(w[1].count == 3);
+  CHECK(w[1].weight[0] > 0.5f);
+  CHECK(w[1].weight[0] + w[1].weight[1] + w[1].weight[2] == Approx(1.0));
+  CHECK(w[2].weight == before[2].weight);
+  CHECK(w[3].weight == before[3].weight);
 }

@@ -16,6 +16,7 @@ struct RigRules {
   bool bone_axis = true;            // "bone-axis": the file's bone axis extends joints with no child along it
   bool chain_boundaries = true;     // "chain-boundaries": sharper hand-over between separate root chains
   double chain_power = 2.0;         // its sharpness (pipeline/chain_weights.hpp); 1 is the rule off
+  bool end_blends = true;           // "end-blends": at a chain's end a vertex blends two bones, not three
 };
 
 // Every rule's name, in the order above.
