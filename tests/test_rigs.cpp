@@ -4,8 +4,10 @@
 // joint an artist would give them (their dominant joint).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "io/gltf_io.hpp"
 #include "pipeline/chain_weights.hpp"
@@ -228,10 +230,18 @@ TEST_CASE("rigs: a head as wide as it is long blends with the neck only, not the
   c.parts = {box_part({-1, 0, -1}, {1, 6.2f, 1}, 8, 0), box_part({-2.5f, 6.2f, -2.5f}, {2.5f, 9.5f, 2.5f}, 8, 0)};
   test::TempDir dir("aiw-rigs");
   const auto above_neck = [](const glm::vec3& p) { return p.y > 6.9; };
-  const GltfDocument doc = bind_character(c, dir);
+  const GltfDocument doc = bind_character(c, dir, "--report " + test::shell_quote((dir / "report.json").string()));
   const auto top = dominant_counts(doc, 1, above_neck);
   CHECK(top == std::map<std::string, int>{{"Head", top.empty() ? -1 : top.begin()->second}});
   CHECK(influenced_by(doc, 1, "Chest", above_neck) == 0);
+  std::ifstream rf(dir / "report.json");
+  std::map<std::string, size_t> changed;  // the report names the rule's work per joint
+  const nlohmann::json report = nlohmann::json::parse(rf);
+  INFO(report["skins"][0]["bones"].dump());
+  for (const auto& b : report["skins"][0]["bones"])
+    changed[b["name"].get<std::string>()] = b["end_blends_vertices"].get<size_t>();
+  CHECK(changed["Head"] > 0);
+  CHECK(changed["Chest"] == 0);
   test::TempDir off_dir("aiw-rigs");
   const GltfDocument off = bind_character(c, off_dir, "--disable-rules end-blends");
   CHECK(dominant_counts(off, 1, above_neck) == top);
@@ -262,7 +272,7 @@ TEST_CASE("rigs: end-blends drops a grandparent's tail only at a chain's end, be
       vertex({1, 2, 0}, {0.5f, 0.3f, 0.2f}),  // the neck has a bone below it: not a chain's end
   };
   const std::vector<VertexWeights> before = w;
-  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}, 1.0) == 1);  // the tails alone
+  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}, 1.0) == std::vector<size_t>{0, 0, 1, 0});  // the tails alone
   REQUIRE(w[0].count == 2);
   CHECK(w[0].bone[0] == 2);
   CHECK(w[0].bone[1] == 1);
@@ -275,7 +285,7 @@ TEST_CASE("rigs: end-blends drops a grandparent's tail only at a chain's end, be
   // with the default sharpness: the head lost a tail, so it is a wide end, and its vertices on its own chain
   // (the first two) are sharpened; the one with the arm's share and the neck's vertex are not
   w = before;
-  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}) == 2);
+  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}) == std::vector<size_t>{0, 0, 2, 0});
   const double a = std::pow(0.625, kEndSharpness), b = std::pow(0.375, kEndSharpness);
   CHECK(w[0].weight[0] == Approx(a / (a + b)));
   CHECK(w[1].count == 3);

@@ -136,6 +136,7 @@ SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& wel
 struct SkinWeights {
   std::vector<VertexWeights> weights;     // per welded vertex
   std::vector<size_t> per_bone_vertices;  // per bone of the solve
+  std::vector<size_t> end_blended;        // per bone: its vertices that rule end-blends changed (empty: rule off)
   double device_ms = 0;
 };
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,

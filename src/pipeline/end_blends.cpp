@@ -84,8 +84,8 @@ void close_sum(VertexWeights& vw) {
 
 }  // namespace
 
-size_t blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& skeleton,
-                               const std::vector<int>& bone_joints, double power) {
+std::vector<size_t> blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& skeleton,
+                                            const std::vector<int>& bone_joints, double power) {
   const BoneChains chains = bone_chains(skeleton, bone_joints);
   std::vector<bool> wide(bone_joints.size(), false), changed(weights.size(), false);
   for (size_t v = 0; v < weights.size(); ++v) {
@@ -93,12 +93,12 @@ size_t blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& 
     if (vw.count < 3 || !chains.leaf[vw.bone[0]]) continue;
     if (drop_tails(vw, chains.ancestors[vw.bone[0]])) changed[v] = true, wide[vw.bone[0]] = true;
   }
-  size_t n = 0;
+  std::vector<size_t> n(bone_joints.size(), 0);
   for (size_t v = 0; v < weights.size(); ++v) {
     VertexWeights& vw = weights[v];
     if (wide[vw.bone[0]] && power != 1.0 && sharpen_on_chain(vw, chains.ancestors[vw.bone[0]], power))
       changed[v] = true;
-    if (changed[v]) close_sum(vw), ++n;
+    if (changed[v]) close_sum(vw), ++n[vw.bone[0]];
   }
   return n;
 }

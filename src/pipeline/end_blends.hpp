@@ -26,8 +26,9 @@ namespace aiw {
 constexpr double kEndSharpness = 1.5;
 
 // `bone_joints[b]`: the skeleton joint of bone b (the bone indices of `weights`). Deterministic host arithmetic,
-// the same on the CPU and the Vulkan path. Returns how many vertices it changed.
-size_t blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& skeleton,
-                               const std::vector<int>& bone_joints, double power = kEndSharpness);
+// the same on the CPU and the Vulkan path. Returns, per bone, how many of the vertices whose largest influence
+// it is were changed (the bind report's `end_blends_vertices`).
+std::vector<size_t> blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& skeleton,
+                                            const std::vector<int>& bone_joints, double power = kEndSharpness);
 
 }  // namespace aiw

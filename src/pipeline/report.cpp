@@ -35,6 +35,7 @@ nlohmann::json bones_json(const SkinBind& s) {
                    {"sources", bone.sources.size()},
                    {"reached_voxels", reached[b] >= 0 ? nlohmann::json(reached[b]) : nlohmann::json()},
                    {"weighted_vertices", s.weights.per_bone_vertices[b]},
+                   {"end_blends_vertices", s.weights.end_blended.empty() ? 0 : s.weights.end_blended[b]},
                    {"mode", bone.anatomic ? "AIW" : "GVB"}});
   }
   return out;
