@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "anatomy/fit.hpp"
+#include "anatomy/fit_character.hpp"
 #include "anatomy/template.hpp"
 #include "anatomy/template_catalog.hpp"
 #include "core/error.hpp"
@@ -12,7 +13,7 @@
 #include "io/beta_full_body.hpp"
 #include "io/beta_presets.hpp"
 #include "io/obj_io.hpp"
-#include "pipeline/skin_union.hpp"
+#include "pipeline/skin_groups.hpp"
 #include "rig/humanoid.hpp"
 #include "rig/joint_map.hpp"
 #include "test_humanoid.hpp"
@@ -270,12 +271,14 @@ TEST_CASE("aiw anatomy fit writes a manifest that --anatomy reads, and a humanoi
                                   " --resolution 64 -q");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  // The fitted anatomy spans the body's four skins; the bind binds them as one (pipeline/skin_union.hpp).
+  // The fitted anatomy spans the body's four skins; the bind binds them on one grid, as one skin group
+  // (pipeline/skin_groups.hpp), and the fit measured on that grid.
   const GltfDocument doc = load_gltf(farmer);
-  const SkinUnion u = union_skins(doc, 0);
-  CHECK(u.target == 0);
-  CHECK(u.merged == 8);  // the primitives of the feet, head and trousers skins
-  const Anatomy a = load_anatomy((dir / "fit" / "anatomy.json").string(), u.doc);
+  const std::vector<SkinGroup> groups = group_skins(doc);
+  REQUIRE(groups.size() == 1);
+  CHECK(groups[0].skins == std::vector<int>{0, 1, 2, 3});  // body, feet, head and trousers
+  CHECK(skins_bound_with(doc, 2) == groups[0].skins);
+  const Anatomy a = load_anatomy((dir / "fit" / "anatomy.json").string(), doc);
   CHECK(a.bones.size() >= 15);
   INFO((a.warnings.empty() ? std::string() : a.warnings[0]));
   CHECK(a.warnings.empty());

@@ -1,11 +1,12 @@
 #include "anatomy/arm_raise_measures.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "anatomy/fit_character.hpp"
 #include "anatomy/mesh_measure.hpp"
 #include "anatomy/mesh_query.hpp"
 #include "cpu/lbs.hpp"
-#include "pipeline/skin_union.hpp"
 
 namespace aiw {
 namespace {
@@ -21,9 +22,10 @@ Posed pose_skins(const GltfDocument& doc, int skin, const ArmRaise& raise) {
   const std::vector<glm::dmat4> raised_world = pose_world_matrices(doc, raise.pose(doc));
   const SkinJoint& j0 = doc.skins[size_t(skin)].joints[0];
   const glm::dmat4 world_to_bind = glm::inverse(j0.rest_world * j0.inverse_bind);
+  const std::vector<int> skins = skins_bound_with(doc, skin);
   Posed out;
   for (const auto& p : doc.primitives) {
-    if (p.skin < 0 || !(p.skin == skin || same_skeleton(doc.skins[size_t(p.skin)], doc.skins[size_t(skin)]))) continue;
+    if (std::find(skins.begin(), skins.end(), p.skin) == skins.end()) continue;
     TriMesh bind, rest, raised;
     bind.positions = p.positions;
     bind.triangles = rest.triangles = raised.triangles = p.triangles;

@@ -124,7 +124,7 @@ void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vec
     f.header += "\nBone '" + b.name + "' driving joint " + skin.joints[size_t(b.joint)].name + ": " + from;
     jb.push_back({{"name", b.name},
                   {"joint", skin.joints[size_t(b.joint)].name},
-                  {"skin", r.skins.front()},
+                  {"skin", r.skin},
                   {"meshes", {f.path}},
                   {"_parts", from}});
     r.meshes.push_back(std::move(f));

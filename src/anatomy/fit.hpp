@@ -40,7 +40,7 @@ struct FitResult {
   std::vector<FitMesh> meshes;
   std::vector<std::string> warnings;
   int skin = -1;                              // the main skin (most triangles)
-  std::vector<int> skins;                     // the skins over its skeleton, increasing; the manifest names the first
+  std::vector<int> skins;                     // the skins bound with it (its skin group), increasing
   std::string summary;                        // one line for people
   TriMesh skin_mesh;                          // the character's skin (for pictures)
   glm::dvec3 up{0, 1, 0}, anterior{0, 0, 1};  // the character's frame, as the fit found it

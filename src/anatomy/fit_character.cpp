@@ -5,7 +5,7 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "pipeline/skin_union.hpp"
+#include "pipeline/skin_groups.hpp"
 
 namespace aiw {
 
@@ -18,9 +18,7 @@ Character character_of(const GltfDocument& doc) {
   if (most == triangles.end() || *most == 0)
     fail(ErrorKind::Input, doc.path + ": no skinned triangles; the anatomy fit needs a skinned mesh");
   c.skin = int(most - triangles.begin());
-  for (size_t s = 0; s < doc.skins.size(); ++s)
-    if (triangles[s] > 0 && (int(s) == c.skin || same_skeleton(doc.skins[s], doc.skins[size_t(c.skin)])))
-      c.skins.push_back(int(s));
+  c.skins = skins_bound_with(doc, c.skin);
   for (const auto& p : doc.primitives) {
     if (std::find(c.skins.begin(), c.skins.end(), p.skin) == c.skins.end()) continue;
     TriMesh m;
@@ -31,6 +29,12 @@ Character character_of(const GltfDocument& doc) {
   const double diag = glm::length(c.mesh.bbox_max() - c.mesh.bbox_min());
   c.pose = joint_bind_positions(doc.skins[size_t(c.skin)], diag, c.warnings);
   return c;
+}
+
+std::vector<int> skins_bound_with(const GltfDocument& doc, int skin) {
+  for (const SkinGroup& g : group_skins(doc))
+    if (g.position_of(skin) >= 0) return g.skins;
+  return {skin};
 }
 
 GridSpec character_grid(const Character& c, int resolution) {

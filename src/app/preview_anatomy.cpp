@@ -7,7 +7,6 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "io/anatomy_manifest.hpp"
-#include "pipeline/skin_union.hpp"
 #include "render/anatomy_sheet.hpp"
 #include "rig/humanoid.hpp"
 
@@ -21,8 +20,7 @@ int run_preview_anatomy(const PreviewCommand& cmd) {
       fs::is_directory(cmd.anatomy) ? (fs::path(cmd.anatomy) / "anatomy.json").string() : cmd.anatomy;
   const GltfDocument doc = load_gltf(cmd.input);
   const Character c = character_of(doc);
-  const SkinUnion u = union_skins(doc, c.skin);
-  const Anatomy anatomy = load_anatomy(manifest, u.merged ? u.doc : doc);
+  const Anatomy anatomy = load_anatomy(manifest, doc);
   AnatomyPicture pic;
   pic.title = cmd.title.empty()
                   ? fs::path(cmd.input).filename().string() + " - anatomy " + fs::path(manifest).filename().string()

@@ -5,7 +5,6 @@
 #include <random>
 
 #include "anatomy/fit.hpp"
-#include "anatomy/fit_character.hpp"
 #include "core/error.hpp"
 
 namespace aiw {
@@ -57,14 +56,8 @@ BindAnatomy prepare_bind_anatomy(const AnatomyRequest& req, const GltfDocument& 
   if (req.fit) path = fit_into_folder(req, doc, progress, tmp, out.fit);
   const std::string label = req.fit ? path : !req.label.empty() ? req.label : path.empty() ? "anatomy.json" : path;
   out.manifest = req.fit ? "auto (" + path + ")" : label;
-  out.skins = union_skins(doc, character_of(doc).skin);
-  if (out.skins.merged)
-    progress.note("anatomy bind: the skins over skin " + std::to_string(out.skins.target) +
-                  "'s skeleton are bound together on one grid (" + std::to_string(out.skins.merged) +
-                  " primitives of other skins)");
-  const GltfDocument& target = out.skins.merged ? out.skins.doc : doc;
   progress.stage("read anatomy " + label);
-  out.anatomy = req.files && !req.fit ? load_anatomy_files(*req.files, label, target) : load_anatomy(path, target);
+  out.anatomy = req.files && !req.fit ? load_anatomy_files(*req.files, label, doc) : load_anatomy(path, doc);
   progress.end();
   return out;
 }

@@ -1,7 +1,7 @@
 // The anatomy of a bind job (pipeline/bind_job.hpp): a manifest (a file, or the files of an upload) or
 // the full-body template fitted on the spot (--anatomy auto, src/anatomy/fit.hpp), loaded against the
-// document the bind will see: for a body split into several skins over one skeleton, those skins bound
-// as one (pipeline/skin_union.hpp).
+// document. A body split into several skins over one skeleton needs nothing more: the bind binds those
+// skins on one grid (pipeline/skin_groups.hpp), and the fit measures on that same grid.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -9,7 +9,6 @@
 
 #include "core/progress.hpp"
 #include "io/anatomy_manifest.hpp"
-#include "pipeline/skin_union.hpp"
 #include "rig/humanoid.hpp"
 
 namespace aiw {
@@ -29,7 +28,6 @@ struct AnatomyRequest {
 
 struct BindAnatomy {
   Anatomy anatomy;
-  SkinUnion skins;       // skins.merged > 0: bind skins.doc, then remap_to_own_skins
   std::string manifest;  // what the report's "anatomy" says: the manifest's label, or "auto (its path)"
   nlohmann::json fit;    // with fit: the fit's report (else null)
 };

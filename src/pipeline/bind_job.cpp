@@ -47,8 +47,7 @@ void run(const BindJobInput& in, const BindJobOptions& opt, VulkanContext* gpu, 
   BindOptions bo = opt.bind;
   bo.gpu = gpu;
   bo.verify = opt.verify;
-  BindResult result = bind(ba.skins.merged ? ba.skins.doc : *doc, with_anatomy ? &anatomy : nullptr, bo, progress);
-  remap_to_own_skins(*doc, ba.skins, result.influences);
+  BindResult result = bind(*doc, with_anatomy ? &anatomy : nullptr, bo, progress);
   if (!ba.fit.is_null()) result.report["anatomy_fit"] = ba.fit;
   result.report["device"] = device_report(result.on_device ? gpu : nullptr);
 
