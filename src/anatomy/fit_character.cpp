@@ -32,6 +32,9 @@ Character character_of(const GltfDocument& doc) {
 }
 
 std::vector<int> skins_bound_with(const GltfDocument& doc, int skin) {
+  const bool alone = std::all_of(doc.primitives.begin(), doc.primitives.end(),
+                                 [&](const SkinnedPrimitive& p) { return p.skin < 0 || p.skin == skin; });
+  if (alone) return {skin};  // one skin: nothing to group (and no node hierarchy needed)
   for (const SkinGroup& g : group_skins(doc))
     if (g.position_of(skin) >= 0) return g.skins;
   return {skin};

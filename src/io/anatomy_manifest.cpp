@@ -901,30 +901,22 @@ void parse_muscles(Loader& L, const json& root, EntryNames& names, Anatomy& a) {
 // A mesh far from the skin almost always means wrong units or transform: a warning says so early.
 void warn_far_meshes(Loader& L, const GltfDocument& doc, const Anatomy& a) {
   if (doc.primitives.empty()) return;
-  // Bounds per skin, and (last slot) over all skins, which muscles are checked against.
-  const size_t all = doc.skins.size();
-  std::vector<glm::dvec3> lo(all + 1, glm::dvec3(INFINITY)), hi(all + 1, glm::dvec3(-INFINITY));
-  const auto grow = [&](size_t s, const glm::vec3& v) {
-    lo[s] = glm::min(lo[s], glm::dvec3(v));
-    hi[s] = glm::max(hi[s], glm::dvec3(v));
-  };
+  // Bounds over all skins, which bones and muscles are checked against: the bind binds the skins over one
+  // skeleton together (pipeline/skin_groups.hpp), so a bone may lie in another skin's mesh than its
+  // joint's (a femur in the trousers of a body split into several skins).
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const auto& p : doc.primitives)
-    for (const auto& v : p.positions) {
-      if (p.skin >= 0 && static_cast<size_t>(p.skin) < all) grow(static_cast<size_t>(p.skin), v);
-      grow(all, v);
-    }
-  const auto check = [&](const TriMesh& mesh, size_t s, const std::string& what) {
-    if (!(lo[s].x <= hi[s].x)) return;
+    for (const auto& v : p.positions) lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
+  if (!(lo.x <= hi.x)) return;
+  const auto check = [&](const TriMesh& mesh, const std::string& what) {
     const glm::dvec3 a0 = mesh.bbox_min(), a1 = mesh.bbox_max();
-    if (!boxes_overlap(a0, a1, lo[s], hi[s]))
+    if (!boxes_overlap(a0, a1, lo, hi))
       L.warnings.push_back(L.ctx.file + ": " + what + ": its bounds " + fmt_vec(a0) + " to " + fmt_vec(a1) +
-                           " do not overlap the skin's bounds " + fmt_vec(lo[s]) + " to " + fmt_vec(hi[s]) +
+                           " do not overlap the skin's bounds " + fmt_vec(lo) + " to " + fmt_vec(hi) +
                            "; check \"units\", \"skin_units\" and \"transform\"");
   };
-  for (size_t b = 0; b < a.bones.size(); ++b)
-    check(a.bones[b].mesh, static_cast<size_t>(a.bones[b].skin), entry_label("bones", b, a.bones[b].name));
-  for (size_t m = 0; m < a.muscles.size(); ++m)
-    check(a.muscles[m].mesh, all, entry_label("muscles", m, a.muscles[m].name));
+  for (size_t b = 0; b < a.bones.size(); ++b) check(a.bones[b].mesh, entry_label("bones", b, a.bones[b].name));
+  for (size_t m = 0; m < a.muscles.size(); ++m) check(a.muscles[m].mesh, entry_label("muscles", m, a.muscles[m].name));
 }
 
 // The loader for a manifest on disk or in memory (context.files).
