@@ -92,6 +92,7 @@ struct SubmitCommand {
   // Bind options as given (empty: not given, the server's default, which is `aiw bind`'s)
   std::string resolution, alpha, max_influences, prune, neighbors;
   std::vector<std::string> include_joints, exclude_joints;
+  std::string rig, map_file;  // with --anatomy auto: the fit's joint names and joint map
   bool verify = false, quiet = false;
   double timeout = 0;  // seconds to wait for the job (0: no limit)
 };

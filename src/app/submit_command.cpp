@@ -25,7 +25,13 @@ void add_submit_command(CLI::App& app, SubmitCommand& cmd) {
       ->check(CLI::ExistingFile);
   c->add_option("-o,--output", cmd.output, "where to write the bound character (.glb)")->required();
   c->add_option("--server", cmd.server, "the service, e.g. http://127.0.0.1:8080")->required();
-  c->add_option("--anatomy", cmd.anatomy, "anatomy manifest (JSON); it and the OBJ meshes it names are uploaded")
+  c->add_option("--anatomy", cmd.anatomy,
+                "anatomy manifest (JSON; it and the OBJ meshes it names are uploaded), or 'auto': the server fits the "
+                "full-body template first (docs/anatomy-fit.md)")
+      ->check(CLI::ExistingFile | CLI::IsMember({"auto"}));
+  c->add_option("--rig", cmd.rig,
+                "with --anatomy auto: joint names, auto|hierarchy|mixamo|unreal|unity|vrm|rigify|...");
+  c->add_option("--map", cmd.map_file, "with --anatomy auto: JSON joint map (sent with the job)")
       ->check(CLI::ExistingFile);
   c->add_option("--report", cmd.report, "also download the job's JSON report to this file");
   c->add_option("--preview", cmd.preview, "also download the preview sheet (PNG; needs a worker with a Vulkan device)");
@@ -90,6 +96,9 @@ std::string query_of(const SubmitCommand& cmd) {
   add("include-joints", join(cmd.include_joints));
   add("exclude-joints", join(cmd.exclude_joints));
   if (cmd.verify) p.emplace("verify", "true");
+  if (cmd.anatomy == "auto") p.emplace("anatomy", "auto");
+  add("rig", cmd.rig);
+  if (!cmd.map_file.empty()) p.emplace("map", read_all(cmd.map_file));
   p.emplace("name", std::filesystem::path(cmd.input).filename().string());
   return httplib::detail::params_to_query_str(p);
 }
@@ -105,8 +114,9 @@ std::string error_text(const httplib::Result& r) {
 }
 
 // What `aiw bind` would exit with for an HTTP refusal.
-ErrorKind kind_of_status(int status) {
+ErrorKind kind_of_status(int status, const std::string& body = "") {
   if (status == 400 || status == 401 || status == 403) return ErrorKind::Usage;
+  if (status == 422 && body.find("\"cannot_bind\"") != std::string::npos) return ErrorKind::Bind;
   if (status == 413 || status == 415 || status == 422) return ErrorKind::Input;
   if (status == 507) return ErrorKind::Device;
   return ErrorKind::Internal;
@@ -134,17 +144,17 @@ class Client {
     httplib::Headers headers;
     if (!cmd_.idempotency_key.empty()) headers.emplace("Idempotency-Key", cmd_.idempotency_key);
     for (int attempt = 0;; ++attempt) {
-      httplib::Result r =
-          check(cmd_.anatomy.empty() ? http_.Post(path, headers, read_all(cmd_.input), "model/gltf-binary")
-                                     : http_.Post(path, headers, multipart()),
-                "upload");
+      httplib::Result r = check(cmd_.anatomy.empty() || cmd_.anatomy == "auto"
+                                    ? http_.Post(path, headers, read_all(cmd_.input), "model/gltf-binary")
+                                    : http_.Post(path, headers, multipart()),
+                                "upload");
       if (r->status == 429 && attempt < 20) {  // queue full: wait as told
         const int wait = std::max(1, std::atoi(r->get_header_value("Retry-After").c_str()));
         note("the queue is full; retrying in " + std::to_string(wait) + " s");
         std::this_thread::sleep_for(std::chrono::seconds(wait));
         continue;
       }
-      if (r->status != 202) fail(kind_of_status(r->status), error_text(r));
+      if (r->status != 202) fail(kind_of_status(r->status, r->body), error_text(r));
       return nlohmann::json::parse(r->body).at("id").get<std::string>();
     }
   }

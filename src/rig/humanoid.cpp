@@ -223,6 +223,7 @@ Humanoid analyse_humanoid(const Skin& skin, const std::vector<glm::dvec3>& p, co
     h.roles = match_preset(skin, opt.rig), h.method = "preset " + opt.rig;
   }
   if (!opt.map_file.empty()) apply_map_file(skin, opt.map_file, h.roles), h.method += " + map " + opt.map_file;
+  if (!opt.map_json.empty()) apply_joint_map(skin, opt.map_json, "option map", h.roles), h.method += " + map option";
   glm::dvec3 lower, upper;
   if (!has_core(h.roles, p) || !torso_ends(h.roles, p, lower, upper))
     fail(ErrorKind::Bind, "no humanoid skeleton: could not match " + missing_list(h.roles) + " (" +

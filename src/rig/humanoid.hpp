@@ -35,6 +35,7 @@ namespace aiw {
 struct RigOptions {
   std::string rig = "auto";  // auto | hierarchy | a preset name
   std::string map_file;      // --map, optional
+  std::string map_json;      // or the map's JSON text (the service's "map" option), optional
 };
 
 struct Humanoid {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "rig/bones.hpp"
@@ -247,9 +248,15 @@ std::pair<std::string, RoleMap> best_preset(const Skin& skin) {
 void apply_map_file(const Skin& skin, const std::string& path, RoleMap& roles) {
   std::ifstream in(path);
   if (!in) fail(ErrorKind::Input, path + ": cannot read the joint map");
+  std::ostringstream text;
+  text << in.rdbuf();
+  apply_joint_map(skin, text.str(), path, roles);
+}
+
+void apply_joint_map(const Skin& skin, const std::string& text, const std::string& path, RoleMap& roles) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in, nullptr, true, true);
+    j = nlohmann::json::parse(text, nullptr, true, true);
   } catch (const std::exception& e) {
     fail(ErrorKind::Input, path + ": not valid JSON: " + e.what());
   }

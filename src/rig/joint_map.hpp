@@ -48,6 +48,8 @@ std::pair<std::string, RoleMap> best_preset(const Skin& skin);
 // Error(Input) naming the file for bad JSON, an unknown role or a joint the skin does not have (with
 // similar names).
 void apply_map_file(const Skin& skin, const std::string& path, RoleMap& roles);
+// The same for a map's JSON text (a service job's "map" option); `label` names it in messages.
+void apply_joint_map(const Skin& skin, const std::string& text, const std::string& label, RoleMap& roles);
 
 // The name with any namespace ("mixamorig:", "Armature|") removed.
 std::string strip_namespace(const std::string& name);

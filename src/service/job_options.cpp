@@ -7,13 +7,16 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "rig/joint_map.hpp"
 
 namespace aiw {
 namespace {
 
-const std::vector<std::string> kKeys = {"resolution",      "alpha",          "max-influences", "prune",
-                                        "neighbors",       "include-joints", "exclude-joints", "disable-rules",
-                                        "chain-sharpness", "verify",         "preview",        "name"};
+const std::vector<std::string> kKeys = {"resolution",     "alpha",         "max-influences",
+                                        "prune",          "neighbors",     "include-joints",
+                                        "exclude-joints", "disable-rules", "chain-sharpness",
+                                        "verify",         "preview",       "name",
+                                        "anatomy",        "rig",           "map"};
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   fail(ErrorKind::Usage, "option " + key + ": " + what);
@@ -39,6 +42,7 @@ void check_known(const std::string& key) {
 // A value as text: a JSON string or number as written, else an error.
 std::string text_of(const std::string& key, const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
+  if (key == "map" && v.is_object()) return v.dump();
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number()) return v.dump();
   bad(key, "must be a string or a number, not " + std::string(v.type_name()));
@@ -85,6 +89,33 @@ std::vector<std::string> globs(const std::string& key, const std::vector<std::st
   return out;
 }
 
+// anatomy, rig and map (the fit's options, aiw bind --anatomy auto --rig --map).
+void apply_anatomy(JobOptions& o, const std::string& key, const std::string& s) {
+  if (key == "anatomy") {
+    if (s != "none" && s != "auto")
+      bad(key, "must be none or auto (a manifest is uploaded as the multipart part 'anatomy' with its meshes)");
+    o.anatomy = s;
+  } else if (key == "rig") {
+    const auto& presets = rig_preset_names();
+    if (s != "auto" && s != "hierarchy" && std::find(presets.begin(), presets.end(), s) == presets.end()) {
+      std::string list = "auto, hierarchy";
+      for (const auto& p : presets) list += ", " + p;
+      bad(key, "'" + s.substr(0, 40) + "' is not a rig; use one of " + list);
+    }
+    o.rig = s;
+  } else if (key == "map") {
+    if (s.size() > (64u << 10)) bad(key, "is longer than 64 KiB");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(s);
+    } catch (const std::exception&) {
+      bad(key, "is not JSON; give a joint map {\"aiw_joint_map\": 1, \"joints\": {\"<role>\": \"<joint>\"}}");
+    }
+    if (!j.is_object()) bad(key, "must be a JSON object {\"aiw_joint_map\": 1, \"joints\": {...}}");
+    o.map = j.dump();
+  }
+}
+
 void apply(JobOptions& o, const std::string& key, const std::vector<std::string>& values, int max_resolution) {
   if (key == "include-joints" || key == "exclude-joints") {
     (key[0] == 'i' ? o.bind.joints.include : o.bind.joints.exclude) = globs(key, values);
@@ -120,7 +151,16 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
     o.preview = s;
   } else if (key == "name") {
     o.name = safe_label(s, "upload.glb");
+  } else {
+    apply_anatomy(o, key, s);
   }
+}
+
+// With anatomy auto only: rig and map shape the fit, and a bind without one would ignore them.
+void check_anatomy(const JobOptions& o) {
+  if (o.anatomy == "auto") return;
+  if (o.rig != "auto") bad("rig", "names the joints for anatomy=auto; add anatomy=auto or leave rig out");
+  if (!o.map.empty()) bad("map", "maps the joints for anatomy=auto; add anatomy=auto or leave map out");
 }
 
 }  // namespace
@@ -145,7 +185,10 @@ nlohmann::json JobOptions::to_json() const {
           {"chain-sharpness", bind.joints.rules.chain_power},
           {"verify", verify},
           {"preview", preview},
-          {"name", name}};
+          {"name", name},
+          {"anatomy", anatomy},
+          {"rig", rig},
+          {"map", map.empty() ? nlohmann::json() : nlohmann::json::parse(map)}};
 }
 
 JobOptions parse_job_options(const std::multimap<std::string, std::string>& params, const nlohmann::json* object,
@@ -165,6 +208,7 @@ JobOptions parse_job_options(const std::multimap<std::string, std::string>& para
     for (const auto& [key, value] : object->items()) {
       check_known(key);
       if (seen.count(key)) bad(key, "is given both as a query parameter and in the options part");
+      if (key == "map" && value.is_null()) continue;  // to_json's "no map"
       std::vector<std::string> values;
       if (value.is_array() && (key == "include-joints" || key == "exclude-joints" || key == "disable-rules")) {
         for (const auto& v : value) values.push_back(text_of(key, v));
@@ -174,6 +218,7 @@ JobOptions parse_job_options(const std::multimap<std::string, std::string>& para
       apply(o, key, values, max_resolution);
     }
   }
+  check_anatomy(o);
   return o;
 }
 

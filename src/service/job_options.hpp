@@ -7,6 +7,9 @@
 //   max-influences (1..8; 4)  prune (0..0.99; 0.1)  neighbors (6 | 26; 26)
 //   include-joints, exclude-joints (comma-separated globs, or a JSON array)  verify (false)
 //   preview (auto | true | false; auto: when the worker has a Vulkan device)  name (the upload's file name)
+//   anatomy (none | auto: fit the full-body template first, as `aiw bind --anatomy auto`; a manifest is
+//   uploaded as a part instead)  rig (auto | hierarchy | a name preset) and map (a joint map's JSON), both
+//   only with anatomy auto
 #pragma once
 #include <map>
 #include <nlohmann/json.hpp>
@@ -23,6 +26,9 @@ struct JobOptions {
   std::string preview = "auto";
   std::string name = "upload.glb";          // the input's label in messages and the report (letters, digits, . _ -)
   std::vector<std::string> disabled_rules;  // "disable-rules", as given (bind.joints.rules has them applied)
+  std::string anatomy = "none";             // "auto": the template fitted into the upload (docs/anatomy-fit.md)
+  std::string rig = "auto";                 // with anatomy auto: aiw bind --rig
+  std::string map;                          // with anatomy auto: a joint map's JSON text (aiw bind --map), or ""
 
   nlohmann::json to_json() const;  // every key, as parse_job_options reads them back
 };

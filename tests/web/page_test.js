@@ -230,7 +230,7 @@ async function checkBadUploads(page, base, work) {
 
 // AIW: the bundled shoulder with its manifest and every OBJ under its folder (the page sends the ones the
 // manifest names, under its paths); the result equals `aiw bind --anatomy`. Then anatomy "auto": the
-// server's answer, whichever it is, is shown.
+// server fits the template into the humanoid model and binds (its answer is shown either way).
 const SHOULDER = path.join(ROOT, 'examples', 'shoulder');
 async function checkAnatomy(page, base, work, cliDone) {
   const dir = SHOULDER;
@@ -262,6 +262,8 @@ async function checkAnatomy(page, base, work, cliDone) {
   const shown = await page.evaluate(() => [...document.querySelectorAll('#form-error, #job-error')].filter((e) => !e.hidden).map((e) => e.textContent).join(' '));
   check('anatomy auto: the server\'s answer is shown', loaded(a) || (a.error && shown.includes(a.error.message)),
     a.error ? `${a.error.status ?? 'job'} ${a.error.code}: ${a.error.message}` : 'bound');
+  check('anatomy auto binds a humanoid with the template fitted by the server',
+    loaded(a) && a.job && a.job.options && a.job.options.anatomy === 'auto', a.error ? a.error.message : 'bound');
 }
 
 // A server with bearer tokens (as off loopback): the page asks for the token once, keeps it for the tab,

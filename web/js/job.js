@@ -62,6 +62,7 @@ export function showStatus(s) {
   const opts = s.options || {};
   const shownOpts = ['resolution', 'max-influences', 'alpha', 'prune', 'neighbors'].filter((k) => k in opts).map((k) => `${k} ${opts[k]}`);
   if (s.anatomy) shownOpts.push('anatomy: manifest');
+  else if (opts.anatomy === 'auto') shownOpts.push('anatomy: auto (fitted)');
   $('job-options').textContent = shownOpts.join(' · ');
   const warnings = s.warnings || [];
   const ul = $('job-warnings');
