@@ -4,11 +4,13 @@
 # (aiw compare), measured with the arm raised 150 degrees (aiw anatomy measure), and the fit sheets;
 # then the shoulder example with its hand-made anatomy against the fitted template.
 # Usage: scripts/anatomy_eval.sh [OUT_DIR] (default out/anatomy); needs a build in build/ (and Vulkan,
-# lavapipe is enough, for the pictures). About 2-3 minutes on 2 cores.
+# lavapipe is enough, for the pictures). About 2-3 minutes on 2 cores. AIW=path/to/aiw (and AIW_SHOULDER=
+# path/to/aiw_shoulder) measure another build, e.g. a copy of main's for the figures before a change.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-$here/out/anatomy}"
-aiw="$here/build/aiw"
+aiw="${AIW:-$here/build/aiw}"
+aiw_shoulder="${AIW_SHOULDER:-$here/build/aiw_shoulder}"
 mkdir -p "$out"
 models="khronos-CesiumMan/CesiumMan khronos-RiggedFigure/RiggedFigure quaternius-MenFarmer/Farmer quaternius-MenSwat/Swat
         quaternius-WomenWitch/Witch quaternius-WomenMedieval/Medieval"
@@ -41,7 +43,7 @@ e="$here/examples/shoulder"
 "$aiw" bind "$e/shoulder.glb" -o "$out/shoulder.gvb.glb" -q --device cpu
 "$aiw" bind "$e/shoulder.glb" -o "$out/shoulder.hand.glb" -q --device cpu --anatomy "$e/shoulder.anatomy.json" 2> /dev/null
 "$aiw" bind "$e/shoulder.glb" -o "$out/shoulder.fit.glb" -q --device cpu --anatomy auto --fit-dir "$out/fit-shoulder"
-"$here/build/aiw_shoulder" measure "$out/shoulder.gvb.glb" "$out/shoulder.hand.glb" "$out/shoulder.fit.glb" \
+"$aiw_shoulder" measure "$out/shoulder.gvb.glb" "$out/shoulder.hand.glb" "$out/shoulder.fit.glb" \
   --labels GVB,AIW-hand-made,AIW-fitted --json "$out/shoulder.json" > "$out/shoulder.txt"
 "$aiw" anatomy fit "$e/shoulder.glb" -o "$out/fit-shoulder" -q --sheet || true
 cat "$out/compare.md" "$out/raise.md" "$out/shoulder.txt"

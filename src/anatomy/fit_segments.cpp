@@ -82,6 +82,33 @@ struct Builder {
     }
   }
 
+  // A joint's offset from the torso's axis along the lateral half-axis h (2: +v, 3: -v), character over
+  // template (the side whose template joint lies on that half-axis); 0 when the rig lacks it.
+  double side_ratio(const SegmentMap& m, int h, const std::string& joint) const {
+    for (const char* side : {"_r", "_l"}) {
+      const std::string j = joint + side;
+      if (!L.count(j) || !t.joints.count(j)) continue;
+      const double tz = m.tf.local(t.joint(j)).z, cz = m.cf.local(L.at(j).p).z;
+      if ((tz >= 0) == (h == 2) && tz * cz > 0) return cz / tz;
+    }
+    return 0;
+  }
+
+  // The trunk's bones are no wider than its joints say: caps each lateral scale of the torso at the ratio
+  // of that side's joint offsets (the shoulder joint at the top, the hip joint at the bottom, linear
+  // between; the one the rig has when it lacks the other). A side ray that runs on through an arm hanging
+  // against the chest, a sleeve or fat would otherwise widen the rib cage under the shoulder blade.
+  void cap_torso_sides(SegmentMap& m) const {
+    for (int h : {2, 3}) {
+      const double top = side_ratio(m, h, "gh"), bottom = side_ratio(m, h, "hip");
+      if (top <= 0 && bottom <= 0) continue;
+      for (size_t i = 0; i < m.t.size(); ++i) {
+        const double cap = top <= 0 ? bottom : bottom <= 0 ? top : bottom + m.t[i] * (top - bottom);
+        m.scale[i][size_t(h)] = std::min(m.scale[i][size_t(h)], cap);
+      }
+    }
+  }
+
   // The torso's lateral scale at its ends from the spans of the hip and shoulder joints.
   void torso_ends(SegmentMap& m) const {
     auto span = [&](const std::string& r, const std::string& l) {
@@ -155,6 +182,7 @@ SegmentMaps build_segment_maps(const TemplateSkeleton& t, Landmarks& L, const gl
   if (!b.base(torso_seg, lower, upper, torso)) return maps;  // no torso: nothing can be placed
   torso.name = "torso";
   b.girth(torso_seg, torso);
+  b.cap_torso_sides(torso);
   b.torso_ends(torso);
   maps["torso"] = torso;
   for (const char* side : {"_r", "_l"}) {
