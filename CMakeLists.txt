@@ -28,6 +28,14 @@ if(AIW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# In the sanitizer build every program keeps the libraries it opens loaded until exit, so that leak
+# reports of the Vulkan driver and layers name their library (src/core/sanitize_keep_libraries.cpp).
+function(aiw_keep_libraries_loaded target)
+  if(AIW_SANITIZE)
+    target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src/core/sanitize_keep_libraries.cpp)
+    target_link_options(${target} PRIVATE -Wl,--export-dynamic-symbol=dlclose)
+  endif()
+endfunction()
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -43,6 +51,8 @@ file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
   ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp
   ${CMAKE_SOURCE_DIR}/src/vk/*.cpp ${CMAKE_SOURCE_DIR}/src/gpu/*.cpp ${CMAKE_SOURCE_DIR}/src/render/*.cpp)
+# (not part of the library: only the sanitizer build links it, into each program; see below)
+list(FILTER AIW_LIB_SOURCES EXCLUDE REGEX "sanitize_keep_libraries\\.cpp$")
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
@@ -118,6 +128,7 @@ target_compile_definitions(aiw_service PRIVATE AIW_WEB_INSTALL_DIR="${CMAKE_INST
 
 file(GLOB AIW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(aiw ${AIW_APP_SOURCES})
+aiw_keep_libraries_loaded(aiw)
 target_link_libraries(aiw PRIVATE aiw_service CLI11::CLI11)
 install(TARGETS aiw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aiw/web OPTIONAL)
@@ -128,6 +139,7 @@ if(AIW_BUILD_TESTS)
   include(Catch)
   file(GLOB AIW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(aiw_tests ${AIW_TEST_SOURCES})
+  aiw_keep_libraries_loaded(aiw_tests)
   target_link_libraries(aiw_tests PRIVATE aiw_service aiw_shoulder_example Catch2::Catch2)
   # Kernels that only the tests use (tests/shaders/), in their own registry "shaders/test_registry.hpp".
   file(GLOB AIW_TEST_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/shaders/*.comp)
