@@ -148,8 +148,7 @@ nlohmann::json run_case(const CaseSpec& spec, const std::function<void(const std
     time_lbs(spec, last.influences, std::max(spec.runs, 5), stage_s["LBS"], lbs_ms);
     if (spec.gpu) stage_device_ms["LBS"] = lbs_ms;
   } catch (const Error& e) {
-    const bool nearest_on_device = spec.gpu && spec.candidates > 0 && e.kind() == ErrorKind::Usage;
-    if (!spec.gpu || (e.kind() != ErrorKind::Device && !nearest_on_device)) throw;
+    if (!spec.gpu || e.kind() != ErrorKind::Device) throw;
     row["skipped"] = e.what();
     return row;
   }

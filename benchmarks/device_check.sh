@@ -65,7 +65,7 @@ echo "device_check: GVB part done at $(( $(date +%s) - start )) s"
   --anatomy "$here/examples/shoulder/shoulder.anatomy.json" "$here/examples/shoulder/shoulder.glb" >/dev/null
 echo "device_check: AIW part done at $(( $(date +%s) - start )) s"
 # 3. The K nearest bones (--candidates, issue #12 item 2) against every bone's field, on the 49-joint
-#    humanoid; the Vulkan rows are listed as skipped until the device has the K-nearest kernel.
+#    humanoid, on both paths (the Vulkan K-nearest kernel: src/gpu/nearest_bones_gpu.hpp).
 for k in 0 8; do
   "$build/aiw_bench" --runs "$runs" --resolutions "${AIW_DEVICE_CHECK_K_RES:-384,512}" --device both --candidates "$k" \
     --json "$out/bench-k$k.json" --markdown "$out/bench-k$k.md" \

@@ -41,6 +41,12 @@ layout(std430, binding = 4) readonly buffer Neighbors { int brick_neighbor[]; };
 layout(std430, binding = 5) readonly buffer Lists { uint lists[]; };  // [2][list_capacity]: bone * nbricks + brick
 layout(std430, binding = 6) buffer Control { uint control[]; };
 layout(std430, binding = 7) writeonly buffer Visits { uint visits[]; };  // [list position]: VISIT_* flags
+// Pruning (PRUNE = 1, the K-nearest solve of src/gpu/nearest_bones_gpu.cpp): per slot the K-th best label
+// (distance, bone) of the bones solved before; a voxel is not lowered to a value with K labels ahead of it
+// (src/cpu/nearest_bones_pruned.hpp says why the K nearest stay exact). The bone's id is costs[bounds + bone].w.
+layout(constant_id = 1) const uint PRUNE = 0;
+layout(std430, binding = 8) readonly buffer KthD { uint kth_d[]; };  // [slot]
+layout(std430, binding = 9) readonly buffer KthB { uint kth_b[]; };  // [slot]
 
 #include "anatomic_distance_pass.glsl"
 
@@ -67,6 +73,8 @@ void main() {
     [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) cv[v] = brick_cost;
   }
 
+  const uint bone_id = PRUNE != 0 ? costs[pc.lower_bounds + bone].w : 0u;
+
   uint improved_lo = 0, improved_hi = 0;  // bit v: voxel v lowered in this visit
   bool overflow = false, settled = false;
   const int X = 1, Y = HALO, Z = HALO * HALO;
@@ -89,7 +97,11 @@ void main() {
         best = min(best, min(relax(edge, c.y, ovf), relax(corner, c.z, ovf)));
       }
       overflow = overflow || (traversable && ovf);
-      const bool lower = traversable && best < h[me];
+      bool lower = traversable && best < h[me];
+      if (PRUNE != 0 && lower) {
+        const uint slot = brick * BRICK_VOXELS + uint(v), kd = kth_d[slot];
+        lower = best < kd || (best == kd && bone_id < kth_b[slot]);
+      }
       h[me] = lower ? best : h[me];
       changed = changed || lower;
       const uint bit = lower ? 1u << (v % 32) : 0u;

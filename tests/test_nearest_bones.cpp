@@ -1,20 +1,26 @@
 // Tests of the K nearest bones per voxel (cpu/nearest_bones.hpp): the multi-label Dijkstra against the
 // definition — every bone's whole Dijkstra field, then per voxel the K smallest (distance, bone) pairs —
-// on random grids with random muscles, bones sharing and not sharing a metric, and ties.
+// on random grids with random muscles, bones sharing and not sharing a metric, and ties; and the fast pruned
+// per-bone solve (cpu/nearest_bones_pruned.hpp) against that reference, there and on every bundled model.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <random>
 
 #include "core/error.hpp"
 #include "cpu/nearest_bones.hpp"
+#include "cpu/nearest_bones_pruned.hpp"
+#include "test_bundled_problem.hpp"
 #include "test_meshes.hpp"
+#include "test_random_problem.hpp"
+#include "test_util.hpp"
 
 using namespace aiw;
 
 namespace {
 
-using test::on_border;
-using test::unit_grid;
+using test::random_case;
+using test::random_problem;
+using test::RandomCase;
 
 // The definition: per voxel, the K smallest (D_b(v), b) over every bone's whole field.
 NearestBones by_definition(const DistanceProblem& p, int k) {
@@ -36,41 +42,6 @@ NearestBones by_definition(const DistanceProblem& p, int k) {
     }
   }
   return out;
-}
-
-struct RandomCase {
-  GridSpec grid;
-  MuscleClasses classes;
-  TraversalGraph graph;
-};
-
-// A random body: a quarter of the voxels exterior, three overlapping muscles.
-RandomCase random_case(std::mt19937& rng, int n) {
-  RandomCase c;
-  c.grid = unit_grid(n);
-  std::vector<VoxelClass> cls(c.grid.count());
-  std::vector<uint64_t> masks(c.grid.count());
-  for (int64_t i = 0; i < c.grid.count(); ++i)
-    cls[i] = (on_border(c.grid, c.grid.coord(i)) || rng() % 4 == 0) ? VoxelClass::Exterior : VoxelClass::Interior;
-  for (auto& m : masks) m = rng() % 3 == 0 ? (rng() % 8) : 0;
-  c.graph = build_traversal_graph(c.grid, cls, masks, c.classes);
-  return c;
-}
-
-// `bones` bones with a few random sources each; `metrics` distinct beta columns, bone b takes column b % metrics.
-DistanceProblem random_problem(std::mt19937& rng, const RandomCase& c, int neighbors, int bones, int metrics) {
-  DistanceProblem p;
-  p.graph = &c.graph;
-  p.neighbors = neighbors;
-  std::vector<std::vector<std::array<uint32_t, 3>>> costs;
-  for (int m = 0; m < metrics; ++m)
-    costs.push_back(class_step_costs(c.classes, {double(rng() % 3), 0.5 * double(rng() % 4), 1.25 * m}));
-  for (int b = 0; b < bones; ++b) {
-    p.class_costs.push_back(costs[size_t(b % metrics)]);
-    p.sources.emplace_back();
-    for (int s = 0; s < 1 + int(rng() % 3); ++s) p.sources.back().push_back(uint32_t(rng() % c.graph.size()));
-  }
-  return p;
 }
 
 }  // namespace
@@ -162,4 +133,55 @@ TEST_CASE("nearest bones: bad inputs are refused", "[distance][nearest]") {
   CHECK_THROWS_AS(nearest_bones_in_group(p, {0, 1}, 2), Error);  // two metrics in one group
   p.neighbors = 18;
   CHECK_THROWS_AS(nearest_bones(p, 2, 1), Error);
+}
+
+TEST_CASE("nearest bones: the pruned per-bone solve equals the multi-label reference on random grids",
+          "[distance][nearest]") {
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 30; ++trial) {
+    const RandomCase c = random_case(rng, 6 + trial % 6);
+    if (c.graph.size() < 2) continue;
+    for (int neighbors : {6, 26}) {
+      const DistanceProblem p = random_problem(rng, c, neighbors, 3 + trial % 13, 1 + trial % 3);
+      for (int k : {1, 2, 4, 8}) {
+        INFO("trial " << trial << " neighbors " << neighbors << " bones " << p.bones() << " k " << k);
+        const NearestBones ref = nearest_bones(p, k, 1);
+        for (int threads : {1, 2, 3}) {
+          const NearestBones fast = nearest_bones_pruned(p, k, threads);
+          REQUIRE(fast.distance == ref.distance);
+          REQUIRE(fast.bone == ref.bone);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("nearest bones: the pruned solve equals the reference on every bundled model", "[distance][nearest]") {
+  int resolution = 40, metrics = 1;
+  for (const auto& file : test::rigged_model_files()) {
+    const auto bp = test::bundled_problem(file.string(), resolution, metrics);
+    if (bp->problem.bones() == 0) continue;
+    for (int k : {4, 8}) {
+      INFO(file << " at " << resolution << ", " << bp->problem.bones() << " bones, " << metrics << " metrics, K " << k);
+      const NearestBones ref = nearest_bones(bp->problem, k, 2);
+      const NearestBones fast = nearest_bones_pruned(bp->problem, k, 2);
+      REQUIRE(fast.distance == ref.distance);
+      REQUIRE(fast.bone == ref.bone);
+    }
+    resolution = resolution >= 64 ? 40 : resolution + 8;
+    metrics = metrics % 3 + 1;
+  }
+}
+
+TEST_CASE("nearest bones: the pruning order is a permutation that starts at the middle", "[distance][nearest]") {
+  std::mt19937 rng(9);
+  const RandomCase c = random_case(rng, 10);
+  DistanceProblem p = random_problem(rng, c, 26, 9, 1);
+  p.sources[4].clear();  // a bone with no source goes last
+  std::vector<uint32_t> group(9);
+  for (uint32_t b = 0; b < 9; ++b) group[b] = b;
+  std::vector<uint32_t> order = pruning_order(p, group);
+  CHECK(order.back() == 4);
+  std::sort(order.begin(), order.end());
+  CHECK(order == group);
 }

@@ -1,6 +1,6 @@
 // Tests of the path --device auto takes (pipeline/path_choice.hpp) and of --candidates in a whole bind:
 // K at least the bone count gives exactly the all-bones output, K below --max-influences is refused, and
-// the Vulkan path refuses K below the bone count (it has no K-nearest kernel yet).
+// the Vulkan path binds K below the bone count with the CPU's exact output (and --verify proves it).
 #include <catch2/catch.hpp>
 
 #include "core/error.hpp"
@@ -64,19 +64,28 @@ TEST_CASE("candidates: K at least the bone count binds exactly like every bone, 
   CHECK_THROWS_AS(bind(cesium(), nullptr, opt, quiet), Error);
 }
 
-TEST_CASE("candidates: the Vulkan path refuses K below the bone count with a message", "[path][gpu]") {
+TEST_CASE("candidates: the Vulkan path binds K below the bone count, byte-identical to the CPU, --verify passes",
+          "[path][gpu][nearest]") {
   VulkanContext* ctx = test::gpu_test_context();
   if (!ctx) return;
   BindOptions opt;
   opt.resolution = 32;
-  opt.gpu = ctx;
   opt.candidates = 4;
   Progress quiet(false);
-  try {
-    bind(cesium(), nullptr, opt, quiet);
-    FAIL("the Vulkan path ran --candidates 4");
-  } catch (const Error& e) {
-    CHECK(e.kind() == ErrorKind::Usage);
-    CHECK(std::string(e.what()).find("--device cpu") != std::string::npos);
+  const BindResult cpu = bind(cesium(), nullptr, opt, quiet);
+  opt.gpu = ctx;
+  opt.auto_path = false;
+  const BindResult gpu = bind(cesium(), nullptr, opt, quiet);
+  CHECK(gpu.on_device);
+  CHECK(gpu.report["skins"][0]["distance"]["path"] == "gpu");
+  CHECK(gpu.report["skins"][0]["distance"]["candidates"] == 4);
+  opt.verify = true;
+  const BindResult verified = bind(cesium(), nullptr, opt, quiet);
+  CHECK(verified.report["skins"][0]["distance"]["verified"].is_string());
+  REQUIRE(gpu.influences.size() == cpu.influences.size());
+  for (size_t p = 0; p < cpu.influences.size(); ++p) {
+    CHECK(gpu.influences[p].joints == cpu.influences[p].joints);
+    CHECK(gpu.influences[p].weights == cpu.influences[p].weights);
+    CHECK(verified.influences[p].weights == cpu.influences[p].weights);
   }
 }

@@ -44,8 +44,8 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->default_val(cmd.options.weights.prune)
       ->check(CLI::Range(0.0, 0.99));
   b->add_option("--candidates", cmd.options.candidates,
-                "solve only the K nearest bones of each voxel (multi-label Dijkstra; Eq. 2 over those K); 0: every "
-                "bone. At least --max-influences. CPU reference only for now")
+                "solve only the K nearest bones of each voxel (exact, both paths; Eq. 2 over those K); 0: every "
+                "bone. At least --max-influences")
       ->default_val(0)
       ->check(CLI::Range(0, 64));
   b->add_option("--neighbors", cmd.options.neighbors, "voxel neighbourhood of the distance: 26 or 6")

@@ -50,6 +50,9 @@ AIW_SHARED_UINT(CTRL_VISITS_TOTAL, kCtrlVisitsTotal, 12u)
 AIW_SHARED_UINT(CTRL_HISTORY, kCtrlHistory, 16u)  // [CTRL_HISTORY_WORDS]: list length after each pass of a batch
 AIW_SHARED_UINT(CTRL_HISTORY_WORDS, kCtrlHistoryWords, 64u)  // most passes per batch (one history word each)
 
+// ---- The K nearest bones per voxel on the GPU (gpu/nearest_bones_gpu.cpp) ----
+AIW_SHARED_UINT(NO_LABEL, kNoLabel, 0xFFFFFFFFu)              // bone word of an empty label slot
+AIW_SHARED_UINT(MAX_CANDIDATES_GPU, kMaxCandidatesGpu, 256u)  // largest K the merge kernel takes
 // ---- Weights (Eq. 2): influences per vertex, and the GPU's output record (gpu/weights_gpu.cpp) ----
 // The most influences a vertex keeps: the slots of JOINTS_0 + JOINTS_1 (--max-influences 1..8).
 AIW_SHARED_INT(MAX_INFLUENCES, kMaxInfluences, 8)

@@ -26,7 +26,9 @@ bool label_before(const Label& x, const Label& y) {
   return x.b < y.b;
 }
 
-void check_group(const DistanceProblem& p, const std::vector<uint32_t>& group, int k) {
+}  // namespace
+
+void check_metric_group(const DistanceProblem& p, const std::vector<uint32_t>& group, int k) {
   if (k < 1) fail(ErrorKind::Internal, "nearest bones: K must be at least 1");
   if (group.empty()) fail(ErrorKind::Internal, "nearest bones: an empty group of bones");
   for (uint32_t b : group) {
@@ -39,6 +41,8 @@ void check_group(const DistanceProblem& p, const std::vector<uint32_t>& group, i
     for (uint32_t x : c)
       if (x < kDistanceUnits) fail(ErrorKind::Internal, "a step costs less than one voxel width");
 }
+
+namespace {
 
 // One voxel's K slots: first `settled` final labels in (distance, bone) order, then tentative labels (a
 // real path's length, not yet final) in any order, then empty slots (kNoBone).
@@ -110,7 +114,7 @@ std::vector<std::vector<uint32_t>> bones_by_metric(const DistanceProblem& p) {
 // Dijkstra, a label is queued only when it improves what its voxel holds (offer), so the queue holds
 // about as many labels as the voxels keep.
 NearestBones nearest_bones_in_group(const DistanceProblem& p, const std::vector<uint32_t>& group, int k) {
-  check_group(p, group, k);
+  check_metric_group(p, group, k);
   const TraversalGraph& g = *p.graph;
   const std::vector<std::array<uint32_t, 3>>& costs = p.class_costs[group[0]];
   const auto& offs = neighbor_offsets(p.neighbors);
@@ -164,7 +168,7 @@ NearestBones nearest_bones_in_group(const DistanceProblem& p, const std::vector<
 }
 
 // Per voxel, the K smallest (distance, bone) pairs of the groups' lists (each sorted that way).
-static NearestBones merge_groups(const std::vector<NearestBones>& parts, size_t voxels, int k) {
+NearestBones merge_nearest_groups(const std::vector<NearestBones>& parts, size_t voxels, int k) {
   NearestBones out;
   out.k = k;
   out.distance.assign(voxels * size_t(k), kUnreached);
@@ -195,7 +199,7 @@ NearestBones nearest_bones(const DistanceProblem& p, int k, int threads) {
   parallel_for(groups.size(), std::max(1, threads),
                [&](size_t i) { parts[i] = nearest_bones_in_group(p, groups[i], k); });
   if (parts.size() == 1) return std::move(parts[0]);
-  return merge_groups(parts, p.graph->size(), k);
+  return merge_nearest_groups(parts, p.graph->size(), k);
 }
 
 }  // namespace aiw

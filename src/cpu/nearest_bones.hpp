@@ -52,6 +52,13 @@ std::vector<std::vector<uint32_t>> bones_by_metric(const DistanceProblem& proble
 // aiw::Error(Bind) if a distance would overflow 32 bits, Error(Internal) for inconsistent inputs.
 NearestBones nearest_bones_in_group(const DistanceProblem& problem, const std::vector<uint32_t>& group, int k);
 
+// Throws Error(Internal) unless `group` is a non-empty list of the problem's bones sharing one metric, k >= 1
+// and every step costs at least one voxel width.
+void check_metric_group(const DistanceProblem& problem, const std::vector<uint32_t>& group, int k);
+
+// Per voxel, the K smallest (distance, bone) pairs of the parts' lists (each sorted that way, K slots each).
+NearestBones merge_nearest_groups(const std::vector<NearestBones>& parts, size_t voxels, int k);
+
 // The K nearest over all bones of the problem: every metric group solved by nearest_bones_in_group
 // (groups in parallel on `threads` workers), merged per voxel by (distance, bone).
 NearestBones nearest_bones(const DistanceProblem& problem, int k, int threads);

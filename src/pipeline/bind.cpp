@@ -102,9 +102,7 @@ BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptio
     fail(ErrorKind::Usage, "--candidates " + std::to_string(opt.candidates) + " must be 0 (every bone) or at least " +
                                "--max-influences (" + std::to_string(opt.weights.max_influences) + ")");
   const int threads = opt.threads > 0 ? opt.threads : std::max(1, int(std::thread::hardware_concurrency()));
-  const std::string cpu_only =
-      opt.candidates > 0 ? "--candidates runs on the CPU only until the Vulkan K-nearest kernel lands" : "";
-  const PathChoice path = choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify, cpu_only);
+  const PathChoice path = choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify);
   progress.note("path: " + path.reason);
   const std::unique_ptr<Backend> backend = make_backend(path.gpu ? opt.gpu : nullptr, opt.verify, threads);
   BindResult result;

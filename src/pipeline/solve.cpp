@@ -5,8 +5,8 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "cpu/nearest_bones.hpp"
 #include "gpu/anatomic_distance_gpu.hpp"
+#include "pipeline/solve_nearest.hpp"
 
 namespace aiw {
 namespace {
@@ -38,34 +38,6 @@ void solve_each_bone_cpu(const DistanceProblem& problem, const std::vector<int32
   out.stats = {{"path", "cpu"}, {"algorithm", "Dijkstra (bucket queue)"}, {"threads", threads}};
 }
 
-// The K-nearest solve (cpu/nearest_bones.hpp): per vertex the distances of its sample voxel's K nearest
-// bones, every other bone unreached; reached[b] counts the voxels that hold bone b among their K.
-static SolveOutput solve_nearest_cpu(const DistanceProblem& problem, const std::vector<int32_t>& sample, int threads,
-                                     Progress& progress) {
-  progress.check_cancelled();
-  const NearestBones near = nearest_bones(problem, problem.candidates, threads);
-  progress.update(1.0);
-  const size_t nb = problem.bones(), nv = sample.size(), k = size_t(near.k);
-  SolveOutput out;
-  out.sampled.assign(nv * nb, kUnreached);
-  out.reached.assign(nb, 0);
-  for (uint16_t b : near.bone)
-    if (b != kNoBone) ++out.reached[b];
-  for (size_t v = 0; v < nv; ++v) {
-    if (sample[v] < 0) continue;
-    for (size_t s = 0; s < k; ++s) {
-      const size_t i = size_t(sample[v]) * k + s;
-      if (near.bone[i] != kNoBone) out.sampled[v * nb + near.bone[i]] = near.distance[i];
-    }
-  }
-  out.stats = {{"path", "cpu"},
-               {"algorithm", "multi-label Dijkstra (K nearest bones per voxel, bucket queue)"},
-               {"candidates", near.k},
-               {"metric_groups", bones_by_metric(problem).size()},
-               {"threads", threads}};
-  return out;
-}
-
 SolveOutput solve_distances_cpu(const DistanceProblem& problem, const std::vector<int32_t>& sample, int threads,
                                 Progress& progress) {
   if (problem.nearest_only()) return solve_nearest_cpu(problem, sample, threads, progress);
@@ -74,18 +46,9 @@ SolveOutput solve_distances_cpu(const DistanceProblem& problem, const std::vecto
   return out;
 }
 
-// The Vulkan path has no K-nearest kernel yet: --candidates below the bone count runs on the CPU only.
-static void refuse_nearest_on_device(const DistanceProblem& problem) {
-  if (problem.nearest_only())
-    fail(ErrorKind::Usage, "--candidates " + std::to_string(problem.candidates) + " (fewer than the " +
-                               std::to_string(problem.bones()) +
-                               " bones) runs on the CPU reference only: the Vulkan K-nearest kernel is not written "
-                               "yet; use --device cpu (or --device auto), or --candidates 0");
-}
-
 SolveOutput solve_distances_gpu(VulkanContext& ctx, const DistanceProblem& problem, const std::vector<int32_t>& sample,
                                 Progress& progress) {
-  refuse_nearest_on_device(problem);
+  if (problem.nearest_only()) return solve_nearest_gpu(ctx, problem, sample, progress);
   GpuDistanceStats stats;
   GpuDistanceOptions options;
   options.after_batch = [&progress] { progress.check_cancelled(); };
@@ -108,7 +71,7 @@ SolveOutput solve_distances_gpu(VulkanContext& ctx, const DistanceProblem& probl
 
 SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem, const std::vector<int32_t>& sample,
                              int threads, const std::vector<std::string>& names, Progress& progress) {
-  refuse_nearest_on_device(problem);
+  if (problem.nearest_only()) return verify_nearest(ctx, problem, sample, threads, names, progress);
   GpuDistanceStats stats;
   GpuDistanceOptions options;
   options.after_batch = [&progress] { progress.check_cancelled(); };

@@ -1,0 +1,51 @@
+// The K nearest bones of every voxel under Eq. 1 by per-bone Dijkstra with pruning: the fast CPU solver of
+// the K-nearest distance stage, equal (==) to the multi-label reference nearest_bones (cpu/nearest_bones.hpp).
+//
+// Within one metric group (bones with identical step costs), bones are solved one after the other (on T
+// threads: T at a time, each taking the next bone when it finishes one). Each voxel keeps the K best labels
+// (D, bone) of the bones finished so far, in (distance, bone) order, with the distance of its K-th best as
+// one 32-bit word. A bone's Dijkstra does not enter a voxel
+// u with tentative distance d when u already holds K finished labels strictly ahead of (d, bone):
+//
+//  - every finished label is a real path's length, so those K bones are truly ahead of (D_b(u), b) too, and
+//    b is not among u's K nearest (if d > D_b(u), the smaller value is offered and judged on its own);
+//  - by the argument of nearest_bones.hpp, a bone among the K nearest of v is among the K nearest of every
+//    voxel on its shortest path to v; by induction along that path none of them is pruned, so the bone
+//    reaches v with its exact distance D_b(v);
+//  - a label that is no K-nearest pair of its voxel comes after all K true pairs (its value is at least the
+//    bone's true distance), so keeping the K best of everything offered leaves exactly the true K.
+//
+// So the result depends neither on the bone order nor on which finished labels a worker saw; the order only
+// decides how much is pruned.
+// Bones are taken from the inside out: by the distance of their sources' centre from the middle of all
+// centres, so that the first K bones (which nothing can prune) are the central ones, near most of the body,
+// and each later bone stops a short way past the region it owns. Measured at resolution 160, K = 8
+// (labels settled per voxel, against 48 for every bone): Farmer 12.1 inside-out, 13.6 in joint order, 19.2 in
+// farthest-point order (extremities first: their K-th labels are far from most voxels).
+// Bones of different metric groups do not prune each other (the argument does not cross metrics); the
+// groups' K best are merged per voxel as in nearest_bones.
+#pragma once
+#include <functional>
+
+#include "cpu/nearest_bones.hpp"
+
+namespace aiw {
+
+// Called after each bone with the fraction of all bones finished; may throw to stop the solve.
+using NearestProgress = std::function<void(double)>;
+
+// The K nearest of every voxel among the bones of `group` (one metric: identical class_costs), equal to
+// nearest_bones_in_group(problem, group, k), on `threads` workers. `progress` may be called from any worker.
+NearestBones nearest_bones_pruned_in_group(const DistanceProblem& problem, const std::vector<uint32_t>& group, int k,
+                                           int threads, const NearestProgress& progress = {});
+
+// The K nearest over all bones of the problem (metric groups one after the other, each on `threads`
+// workers), equal to nearest_bones(problem, k, threads). Errors as nearest_bones.
+NearestBones nearest_bones_pruned(const DistanceProblem& problem, int k, int threads,
+                                  const NearestProgress& progress = {});
+
+// The order bones of `group` are solved in: by the distance of the centre of their source voxels from the
+// mean of those centres, nearest first (ties by group position); bones without sources last.
+std::vector<uint32_t> pruning_order(const DistanceProblem& problem, const std::vector<uint32_t>& group);
+
+}  // namespace aiw

@@ -1,0 +1,186 @@
+// K nearest bones per voxel on the GPU: host side of shaders/nearest_bones_*.comp and the pruned relaxation
+// (nearest_bones_gpu.hpp).
+#include "gpu/nearest_bones_gpu.hpp"
+
+#include <chrono>
+
+#include "cpu/nearest_bones_pruned.hpp"
+#include "gpu/distance_solver.hpp"
+
+namespace aiw {
+namespace {
+
+struct MergePush {
+  uint32_t count, bones, stride, k;
+};
+struct RowSamplePush {
+  uint32_t count, k;
+};
+
+// The problem with its bones reordered: metric group after metric group, each in pruning order.
+struct OrderedBones {
+  DistanceProblem problem;
+  std::vector<uint32_t> ids;                       // per reordered bone: its index in the caller's problem
+  std::vector<std::pair<size_t, size_t>> metrics;  // per metric group: [first, end) of the reordered bones
+};
+
+OrderedBones ordered_bones(const DistanceProblem& p) {
+  OrderedBones out;
+  out.problem.graph = p.graph;
+  out.problem.neighbors = p.neighbors;
+  for (const auto& group : bones_by_metric(p)) {
+    const size_t first = out.ids.size();
+    for (uint32_t b : pruning_order(p, group)) {
+      out.ids.push_back(b);
+      out.problem.class_costs.push_back(p.class_costs[b]);
+      out.problem.sources.push_back(p.sources[b]);
+    }
+    out.metrics.emplace_back(first, out.ids.size());
+  }
+  return out;
+}
+
+void check_k(const DistanceProblem& p, int k) {
+  if (k < 1) fail(ErrorKind::Internal, "nearest bones: K must be at least 1");
+  if (uint32_t(k) > kMaxCandidatesGpu)
+    fail(ErrorKind::Usage, "--candidates " + std::to_string(k) + " is more than the Vulkan path takes (" +
+                               std::to_string(kMaxCandidatesGpu) + "); use fewer candidates or --device cpu");
+  if (p.bones() >= kNoBone) fail(ErrorKind::Internal, "nearest bones: too many bones");
+}
+
+// The rows of K labels on the device and the relaxation that prunes against them.
+struct NearestSolver {
+  VulkanContext& ctx;
+  uint32_t k;
+  detail::Solver solver;
+  uint64_t voxels;
+  const ComputePipeline* merge;
+  Buffer row_d, row_b, kth_d, kth_b, slots, ids;
+
+  NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
+                const GpuDistanceOptions& options)
+      : ctx(c), k(uint32_t(kk)), solver(c, ob.problem, stats, with_group(options, kk)),
+        voxels(ob.problem.graph->size()) {
+    const uint64_t range = ctx.info().max_storage_buffer_range, row_bytes = voxels * k * 4;
+    if (row_bytes > range)
+      fail(ErrorKind::Device, "the K nearest bones of " + std::to_string(voxels) + " traversable voxels need " +
+                                  mib(row_bytes) + " per label word on the GPU, more than the device binds at once (" +
+                                  mib(range) + "); lower the resolution or --candidates, or use --device cpu");
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 7, sizeof(MergePush));
+    row_d = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: distances");
+    row_b = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: bones");
+    kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
+    kth_b = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: bone");
+    slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
+    slots.upload(solver.layout.slot_of_compact);
+    ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
+    solver.bone_ids = ob.ids;
+    solver.kth_d = &kth_d;
+    solver.kth_b = &kth_b;
+  }
+
+  static GpuDistanceOptions with_group(GpuDistanceOptions o, int kk) {
+    if (o.bones_per_group == 0) o.bones_per_group = uint32_t(kk);
+    return o;
+  }
+
+  // Solves reordered bones [first, end) (one metric) into the rows, from empty rows.
+  void solve_metric(size_t first, size_t end) {
+    {
+      CommandRecorder rec(ctx);
+      rec.fill(row_d, kUnreached);
+      rec.fill(row_b, kNoLabel);
+      rec.fill(kth_d, kUnreached);
+      rec.fill(kth_b, kNoLabel);
+      rec.submit_and_wait();
+    }
+    for (size_t f = first; f < end; f += solver.group_size) {
+      const uint32_t count = uint32_t(std::min<size_t>(solver.group_size, end - f));
+      solver.solve_group(f, count);
+      ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
+      CommandRecorder rec(ctx);
+      rec.dispatch(
+          *merge,
+          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, ids, row_d, row_b, kth_d, kth_b},
+          MergePush{uint32_t(voxels), count, uint32_t(solver.stride), k}, voxels);
+      rec.submit_and_wait();
+    }
+  }
+};
+
+NearestBones empty_rows(size_t n, int k) {
+  NearestBones out;
+  out.k = k;
+  out.distance.assign(n * size_t(k), kUnreached);
+  out.bone.assign(n * size_t(k), kNoBone);
+  return out;
+}
+
+// Host labels from the device's words (NO_LABEL -> kNoBone).
+NearestBones to_nearest(std::vector<uint32_t> d, const std::vector<uint32_t>& b, int k) {
+  NearestBones out;
+  out.k = k;
+  out.distance = std::move(d);
+  out.bone.resize(b.size());
+  for (size_t i = 0; i < b.size(); ++i) out.bone[i] = b[i] == kNoLabel ? kNoBone : uint16_t(b[i]);
+  return out;
+}
+
+// Solves every metric group and hands each group's rows to `read`, whose results are merged per row.
+template <class Read>
+NearestBones solve_all(VulkanContext& ctx, const DistanceProblem& problem, size_t rows, GpuDistanceStats* stats,
+                       const GpuDistanceOptions& options, Read read) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GpuDistanceStats local;
+  GpuDistanceStats& st = stats ? *stats : local;
+  st = {};
+  const int k = problem.candidates;
+  check_k(problem, k);
+  if (detail::nothing_to_solve(problem, st) || rows == 0) return empty_rows(rows, k);
+  const OrderedBones ob = ordered_bones(problem);
+  NearestSolver ns(ctx, ob, k, st, options);
+  std::vector<NearestBones> parts;
+  for (const auto& [first, end] : ob.metrics) {
+    ns.solve_metric(first, end);
+    parts.push_back(read(ns));
+  }
+  st.wall_ms = ms_since(t0);
+  if (parts.size() == 1) return std::move(parts[0]);
+  return merge_nearest_groups(parts, rows, k);
+}
+
+}  // namespace
+
+NearestBones nearest_bones_gpu(VulkanContext& ctx, const DistanceProblem& problem, GpuDistanceStats* stats,
+                               const GpuDistanceOptions& options) {
+  const size_t n = problem.graph->size();
+  return solve_all(ctx, problem, n, stats, options, [&](NearestSolver& ns) {
+    const size_t words = n * size_t(ns.k);
+    return to_nearest(ns.row_d.download_vector<uint32_t>(words), ns.row_b.download_vector<uint32_t>(words), int(ns.k));
+  });
+}
+
+NearestBones nearest_bones_gpu_sampled(VulkanContext& ctx, const DistanceProblem& problem,
+                                       const std::vector<int32_t>& sample_voxels, GpuDistanceStats* stats,
+                                       const GpuDistanceOptions& options) {
+  for (int32_t s : sample_voxels)
+    if (s >= 0 && size_t(s) >= problem.graph->size()) fail(ErrorKind::Internal, "sample voxel index out of range");
+  const size_t nv = sample_voxels.size();
+  std::unique_ptr<Buffer> samples, out_d, out_b;
+  return solve_all(ctx, problem, nv, stats, options, [&](NearestSolver& ns) {
+    const uint64_t words = uint64_t(nv) * ns.k;
+    if (!samples) {
+      samples = std::make_unique<Buffer>(ctx, nv * 4, MemoryUse::DeviceLocal, "sample voxels of the vertices");
+      samples->upload(sample_voxels);
+      out_d = std::make_unique<Buffer>(ctx, words * 4, MemoryUse::DeviceLocal, "K nearest labels of the vertices");
+      out_b = std::make_unique<Buffer>(ctx, words * 4, MemoryUse::DeviceLocal, "K nearest bones of the vertices");
+    }
+    const ComputePipeline& read = ctx.pipeline(shaders::nearest_bones_sample(), 5, sizeof(RowSamplePush));
+    CommandRecorder rec(ctx);
+    rec.dispatch(read, {ns.row_d, ns.row_b, *samples, *out_d, *out_b}, RowSamplePush{uint32_t(words), ns.k}, words);
+    rec.submit_and_wait();
+    return to_nearest(out_d->download_vector<uint32_t>(words), out_b->download_vector<uint32_t>(words), int(ns.k));
+  });
+}
+
+}  // namespace aiw
