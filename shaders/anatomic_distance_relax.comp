@@ -73,7 +73,17 @@ void main() {
     [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) cv[v] = brick_cost;
   }
 
-  const uint bone_id = PRUNE != 0 ? costs[pc.lower_bounds + bone].w : 0u;
+  // With PRUNE, the largest value each voxel may take: (d, bone_id) is ahead of the K-th label (kd, kb) iff
+  // d < kd, or d == kd and bone_id < kb (an empty row holds (UNREACHED, NO_LABEL): no limit; kd - 1 may wrap
+  // to no limit where kd = 0, which only prunes less).
+  uint lim[BRICK_VOXELS];
+  if (PRUNE != 0) {
+    const uint bone_id = costs[pc.lower_bounds + bone].w;
+    [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) {
+      const uint slot = brick * BRICK_VOXELS + uint(v), kd = kth_d[slot];
+      lim[v] = bone_id < kth_b[slot] ? kd : kd - 1u;
+    }
+  }
 
   uint improved_lo = 0, improved_hi = 0;  // bit v: voxel v lowered in this visit
   bool overflow = false, settled = false;
@@ -97,11 +107,7 @@ void main() {
         best = min(best, min(relax(edge, c.y, ovf), relax(corner, c.z, ovf)));
       }
       overflow = overflow || (traversable && ovf);
-      bool lower = traversable && best < h[me];
-      if (PRUNE != 0 && lower) {
-        const uint slot = brick * BRICK_VOXELS + uint(v), kd = kth_d[slot];
-        lower = best < kd || (best == kd && bone_id < kth_b[slot]);
-      }
+      const bool lower = traversable && best < h[me] && (PRUNE == 0 || best <= lim[v]);
       h[me] = lower ? best : h[me];
       changed = changed || lower;
       const uint bit = lower ? 1u << (v % 32) : 0u;
