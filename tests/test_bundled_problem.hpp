@@ -34,7 +34,7 @@ inline std::unique_ptr<BundledProblem> bundled_problem(const std::string& file, 
   const GridSpec grid = make_grid(mesh.bbox_min(), mesh.bbox_max(), resolution);
   const auto cls = voxelize_skin(grid, mesh);
   std::vector<uint64_t> masks;
-  std::mt19937 rng(uint32_t(resolution));
+  std::mt19937 rng{uint32_t(resolution)};
   if (metrics > 1) {  // three overlapping "muscles" in slabs across the grid
     masks.resize(size_t(grid.count()));
     for (int64_t i = 0; i < grid.count(); ++i) masks[size_t(i)] = uint64_t(grid.coord(i).z / 5 % 4) & 3;
@@ -48,7 +48,7 @@ inline std::unique_ptr<BundledProblem> bundled_problem(const std::string& file, 
   p.graph = &out->graph;
   std::vector<std::vector<std::array<uint32_t, 3>>> columns;
   for (int m = 0; m < metrics; ++m)
-    columns.push_back(class_step_costs(out->classes, {0.5 * m, 0.25 * double(rng() % 5)}));
+    columns.push_back(class_step_costs(out->classes, {0.5 * double(m), 0.25 * double(rng() % 5)}));
   for (size_t j = 0; j < skin.joints.size(); ++j)
     if (sk.role[j] == JointRole::Bone) {
       auto s = segment_sources(out->graph, sk.segments[j]);

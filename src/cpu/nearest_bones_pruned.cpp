@@ -76,12 +76,14 @@ struct PrunedDijkstra {
     bucket.resize(max_cost / kDistanceUnits + 2);
   }
 
-  // Offers distance nd of `bone` to voxel w: kept unless no better than what w holds or pruned by w's K-th
-  // finished label.
+  // Offers distance nd of `bone` to voxel w: queued unless no better than what w holds or pruned by w's K-th
+  // finished label. A pruned offer is remembered in dist (never queued, so never settled): a longer one
+  // would be pruned too, and is then refused by the first test without reading the rows.
   void offer(uint32_t w, uint32_t nd, uint32_t bone, Rows& rows) {
-    if (nd >= dist[w] || !rows.admits(w, nd, bone)) return;
+    if (nd >= dist[w]) return;
     if (dist[w] == kUnreached) touched.push_back(w);
     dist[w] = nd;
+    if (!rows.admits(w, nd, bone)) return;
     bucket[(nd / kDistanceUnits) % bucket.size()].push_back(w);
     ++queued;
   }
