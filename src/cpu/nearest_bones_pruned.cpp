@@ -2,9 +2,11 @@
 #include "cpu/nearest_bones_pruned.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
+#include <atomic>
+#include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
