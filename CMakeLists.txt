@@ -29,10 +29,10 @@ if(AIW_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # In the sanitizer build every program keeps the libraries it opens loaded until exit, so that leak
-# reports of the Vulkan driver and layers name their library (src/core/sanitize_keep_libraries.cpp).
+# reports of the Vulkan driver and layers name their library (cmake/sanitize_keep_libraries.cpp).
 function(aiw_keep_libraries_loaded target)
   if(AIW_SANITIZE)
-    target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src/core/sanitize_keep_libraries.cpp)
+    target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/cmake/sanitize_keep_libraries.cpp)
     target_link_options(${target} PRIVATE -Wl,--export-dynamic-symbol=dlclose)
   endif()
 endfunction()
@@ -51,8 +51,6 @@ file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/rig/*.cpp
   ${CMAKE_SOURCE_DIR}/src/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/src/anatomy/*.cpp
   ${CMAKE_SOURCE_DIR}/src/vk/*.cpp ${CMAKE_SOURCE_DIR}/src/gpu/*.cpp ${CMAKE_SOURCE_DIR}/src/render/*.cpp)
-# (not part of the library: only the sanitizer build links it, into each program; see below)
-list(FILTER AIW_LIB_SOURCES EXCLUDE REGEX "sanitize_keep_libraries\\.cpp$")
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
