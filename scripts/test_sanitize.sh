@@ -2,12 +2,13 @@
 # Builds the test suite with AddressSanitizer and UndefinedBehaviorSanitizer (-DAIW_SANITIZE=ON) in
 # build-asan/ and runs it with ctest: any memory error or undefined behaviour in aiw's code (the library,
 # the `aiw` command the CLI tests start, the tests) fails the test that hit it.
-# Usage: scripts/test_sanitize.sh      (after scripts/setup.sh; not yet called by .ci/run)
+# Usage: scripts/test_sanitize.sh      (after scripts/setup.sh; .ci/run calls it after scripts/test.sh)
 #
 # [gpu] tests run too, on lavapipe: Mesa's driver and the Vulkan loader are not instrumented, so ASan
 # checks aiw's side of every call. LeakSanitizer stays on, with suppressions (scripts/lsan.supp) for what
-# Mesa, LLVM and the loader keep allocated until exit (leak reports there are theirs, not aiw's).
-# Benchmarks are left out (their tests need aiw_bench, a timing tool); ~10 minutes on 2 cores.
+# Mesa, LLVM and the loader keep allocated until exit (leak reports there are theirs, not aiw's); the
+# programs of this build keep those libraries loaded so the reports can name them (cmake/sanitize_keep_libraries.cpp).
+# Benchmarks are left out (their tests need aiw_bench, a timing tool); the build ~15-20 minutes and the run ~6 minutes on 2 cores.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"

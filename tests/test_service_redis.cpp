@@ -167,8 +167,13 @@ TEST_CASE("service (redis): a worker stopped cleanly mid-bind queues its job aga
   CHECK(back["status"] == "queued");
   CHECK(back["attempts"] == 0);
   // another worker takes it at once (a fresh entry, not after the 30 s visibility timeout)
+  const auto t_b = std::chrono::steady_clock::now();
   auto b = start_worker(redis, dir.path(), "wb", {"--device", "cpu", "--visibility-timeout", "30", "-q"});
-  const json done = wait_final(http, id, 25);
+  const json taken = wait_running(http, id, "");
+  CHECK(taken["worker"] == "wb");
+  // taken well before the visibility timeout; how long the bind then takes depends on the machine's load
+  CHECK(std::chrono::steady_clock::now() - t_b < std::chrono::seconds(25));
+  const json done = wait_final(http, id, 300);
   CHECK(done["status"] == "done");
   CHECK(done["attempts"] == 1);
   CHECK(done["worker"] == "wb");
