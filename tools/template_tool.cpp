@@ -17,6 +17,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "anatomy/bodyparts3d_credit.hpp"
 #include "anatomy/mesh_edit.hpp"
 #include "anatomy/template.hpp"
 #include "anatomy/template_catalog.hpp"
@@ -33,9 +34,6 @@ namespace fs = std::filesystem;
 using namespace aiw;
 
 namespace {
-
-const char* kCredit =
-    "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
 
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -126,7 +124,7 @@ int run_prepare(const std::string& from, const std::string& out_dir, double erro
                   "Merged, welded and simplified with meshoptimizer: %zu -> %zu triangles (error %.2f mm).",
                   merged.triangles.size(), d.triangles.size(), err);
     const std::string header =
-        std::string(kCredit) + "\n" + part.name +
+        std::string(kBodyParts3DCredit) + "\n" + part.name +
         ": derived from BodyParts3D 4.0 (CC BY-SA 2.1 JP, see LICENSE and README.md here).\n" + "Sources: " + origin +
         "\n" + stats + "\nUnits: millimetres, BodyParts3D 4.0 frame (Z up, the body's right at -X, anterior at -Y).";
     const fs::path path = fs::path(out_dir) / part.file();

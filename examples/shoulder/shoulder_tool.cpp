@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 
+#include "anatomy/bodyparts3d_credit.hpp"
 #include "anatomy/convex_hull.hpp"
 #include "anatomy/mesh_edit.hpp"
 #include "anatomy/mesh_measure.hpp"
@@ -35,9 +36,6 @@ namespace fs = std::filesystem;
 using namespace aiw;
 
 namespace {
-
-const char* kLicenceLine =
-    "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
 
 // ---------------------------------------------------------------------------------------------
 // prepare
@@ -157,8 +155,8 @@ std::vector<Part> parts() {
 }
 
 std::string header_for(const Part& part, size_t in_tris, size_t out_tris, double err) {
-  std::string h =
-      std::string(kLicenceLine) + "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
+  std::string h = std::string(kBodyParts3DCredit) +
+                  "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
   h += "Made by `aiw_shoulder prepare` from BodyParts3D anatomy/";
   for (size_t i = 0; i < part.sources.size(); ++i) h += (i ? ", " : "") + part.sources[i];
   h += "\n";
@@ -266,8 +264,8 @@ int run_prepare(const std::string& data, const std::string& out) {
     if (name.rfind("bones/thorax/", 0) == 0)
       for (const auto& p : m.positions) thorax.push_back(glm::dvec3(p)), thorax.push_back(glm::dvec3(-p.x, p.y, p.z));
   const TriMesh thorax_fill = clipped_convex_hull(thorax, {1, 0, 0}, 0.0);
-  const std::string fill_note =
-      std::string(kLicenceLine) + "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
+  const std::string fill_note = std::string(kBodyParts3DCredit) +
+                                "\nThis derived file is CC BY-SA 2.1 JP too (see LICENSE and README.md here).\n";
   write_part(out_dir, "fill/thorax_fill.obj", thorax_fill,
              fill_note +
                  "Fill solid for the skin wrap (not a bone): the convex hull of bones/thorax/*.obj and their "

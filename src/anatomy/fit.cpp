@@ -1,4 +1,5 @@
 #include "anatomy/fit.hpp"
+#include "anatomy/bodyparts3d_credit.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -106,13 +107,10 @@ int obj_decimals(const TriMesh& skin) {
   return std::clamp(int(std::ceil(6.0 - std::log10(std::max(extent, 1e-12)))), 3, 12);
 }
 
-const char* kCredit =
-    "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
-
 // The manifest and its mesh files: one bone entry per driven joint, one muscle entry per kept muscle.
 void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vector<FittedBone>& bones,
               const Skin& skin, const std::string& input) {
-  const std::string header = std::string(kCredit) + "\nFitted into " + input +
+  const std::string header = std::string(kBodyParts3DCredit) + "\nFitted into " + input +
                              " by `aiw anatomy fit` (derived from BodyParts3D 4.0, CC BY-SA 2.1 JP).\n"
                              "Units and frame: the skin's bind space.";
   json jb = json::array(), jm = json::array();
@@ -140,7 +138,7 @@ void assemble(FitResult& r, const std::vector<FittedPart>& parts, const std::vec
   }
   r.manifest = {{"aiw_anatomy", 1},
                 {"description", "BodyParts3D full-body template fitted into " + input + " by aiw anatomy fit"},
-                {"_credit", kCredit},
+                {"_credit", kBodyParts3DCredit},
                 {"units", "m"},
                 {"skin_units", "m"},
                 {"_units", "the meshes are already in the skin's bind frame and units; no transform"},

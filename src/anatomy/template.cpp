@@ -1,4 +1,5 @@
 #include "anatomy/template.hpp"
+#include "anatomy/bodyparts3d_credit.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -103,8 +104,7 @@ json template_json(const TemplateSkeleton& t) {
   j["description"] =
       "BodyParts3D 4.0 full-body template for `aiw anatomy fit`: millimetres, Z up, the body's right at -X, "
       "anterior at -Y. Written by `aiw_template joints` (tools/template_tool.cpp); see README.md here.";
-  j["credit"] =
-      "BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan";
+  j["credit"] = kBodyParts3DCredit;
   for (const auto& [k, v] : t.joints) j["joints"][k] = vec(v);
   for (const auto& [k, v] : t.axes) j["axes"][k] = unit(v);
   for (const auto& [k, v] : t.levels) j["levels"][k] = vec(v);
