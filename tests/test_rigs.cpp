@@ -13,6 +13,7 @@
 #include "pipeline/chain_weights.hpp"
 #include "pipeline/end_blends.hpp"
 #include "pipeline/skin_groups.hpp"
+#include "rig/rig_rules.hpp"
 #include "test_characters.hpp"
 #include "test_util.hpp"
 
@@ -285,8 +286,9 @@ TEST_CASE("rigs: end-blends drops a grandparent's tail only at a chain's end, be
   // with the default sharpness: the head lost a tail, so it is a wide end, and its vertices on its own chain
   // (the first two) are sharpened; the one with the arm's share and the neck's vertex are not
   w = before;
-  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}) == std::vector<size_t>{0, 0, 2, 0});
-  const double a = std::pow(0.625, kEndSharpness), b = std::pow(0.375, kEndSharpness);
+  const double power = RigRules{}.end_power;
+  CHECK(blend_two_at_chain_ends(w, s, {1, 2, 3, 4}, power) == std::vector<size_t>{0, 0, 2, 0});
+  const double a = std::pow(0.625, power), b = std::pow(0.375, power);
   CHECK(w[0].weight[0] == Approx(a / (a + b)));
   CHECK(w[1].count == 3);
   CHECK(w[1].weight[0] > 0.5f);

@@ -80,12 +80,14 @@ TEST_CASE("service: job options take aiw bind's names, defaults and limits, and 
   // to_json reads back to the same options
   const JobOptions back = job_options_from_json(o.to_json(), 1024);
   CHECK(back.to_json() == o.to_json());
-  // the rig rules of aiw bind --disable-rules / --chain-sharpness
-  const JobOptions rules = parse({{"disable-rules", "tip-nodes,bone-axis"}, {"chain-sharpness", "3"}});
+  // the rig rules of aiw bind --disable-rules / --chain-sharpness / --end-sharpness
+  const JobOptions rules =
+      parse({{"disable-rules", "tip-nodes,bone-axis"}, {"chain-sharpness", "3"}, {"end-sharpness", "2.5"}});
   CHECK_FALSE(rules.bind.joints.rules.tip_nodes);
   CHECK_FALSE(rules.bind.joints.rules.bone_axis);
   CHECK(rules.bind.joints.rules.far_joints);
   CHECK(rules.bind.joints.rules.chain_power == 3.0);
+  CHECK(rules.bind.joints.rules.end_power == 2.5);
   CHECK(job_options_from_json(rules.to_json(), 1024).to_json() == rules.to_json());
   CHECK_THROWS(parse({{"disable-rules", "tips"}}));
 

@@ -65,6 +65,11 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
                 "the lower leg) goes to the stronger one: their shares are raised to this power (1: as Eq. 2 gives)")
       ->default_val(cmd.options.joints.rules.chain_power)
       ->check(CLI::Range(1.0, 64.0));
+  b->add_option("--end-sharpness", cmd.options.joints.rules.end_power,
+                "how sharply a wide chain end (a head, a hand) hands over to the bone it hangs from: the weights of "
+                "the vertices it dominates are raised to this power (1: as Eq. 2 gives)")
+      ->default_val(cmd.options.joints.rules.end_power)
+      ->check(CLI::Range(1.0, 64.0));
   b->add_option("--device", cmd.device,
                 "where the heavy stages run: auto (the faster path: a GPU when there is one; with only a CPU Vulkan "
                 "device such as "

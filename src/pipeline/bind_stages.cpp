@@ -249,7 +249,8 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
   if (rules.chain_boundaries)
     sharpen_between_chains(out.weights, hierarchy_links(group.skeleton, bone_joints(skin_bones)), rules.chain_power,
                            options.prune);
-  if (rules.end_blends) out.end_blended = blend_two_at_chain_ends(out.weights, group.skeleton, bone_joints(skin_bones));
+  if (rules.end_blends)
+    out.end_blended = blend_two_at_chain_ends(out.weights, group.skeleton, bone_joints(skin_bones), rules.end_power);
   out.per_bone_vertices.assign(bones, 0);
   for (const auto& w : out.weights)
     for (int i = 0; i < w.count; ++i) ++out.per_bone_vertices[w.bone[i]];

@@ -11,9 +11,9 @@
 // rest are renormalised. Such a part is wide: Eq. 2's distances from the leaf's and its parent's bones differ
 // little across it, so the hand-over between the two is soft as well. So every leaf bone from which a tail was
 // dropped somewhere is a wide end, and on the vertices it dominates whose influences all lie on its own chain,
-// the weights are raised to `power` and renormalised (a 50/50 vertex at the hand-over stays 50/50, so the
-// weights stay continuous there). Influences from other chains (a sibling, an IK foot) and vertices whose
-// largest bone has bones below it are left as they were.
+// the weights are raised to `power` (--end-sharpness, RigRules::end_power) and renormalised (a 50/50 vertex at the
+// hand-over stays 50/50, so the weights stay continuous there). Influences from other chains (a sibling, an IK foot)
+// and vertices whose largest bone has bones below it are left as they were.
 #pragma once
 #include <vector>
 
@@ -22,13 +22,10 @@
 
 namespace aiw {
 
-// The sharpness at a wide chain end, chosen on the dev set (docs/method.md: 2 takes one model past +1 %).
-constexpr double kEndSharpness = 1.5;
-
 // `bone_joints[b]`: the skeleton joint of bone b (the bone indices of `weights`). Deterministic host arithmetic,
 // the same on the CPU and the Vulkan path. Returns, per bone, how many of the vertices whose largest influence
 // it is were changed (the bind report's `end_blends_vertices`).
 std::vector<size_t> blend_two_at_chain_ends(std::vector<VertexWeights>& weights, const Skin& skeleton,
-                                            const std::vector<int>& bone_joints, double power = kEndSharpness);
+                                            const std::vector<int>& bone_joints, double power);
 
 }  // namespace aiw

@@ -17,6 +17,7 @@ struct RigRules {
   bool chain_boundaries = true;     // "chain-boundaries": sharper hand-over between separate root chains
   double chain_power = 2.0;         // its sharpness (pipeline/chain_weights.hpp); 1 is the rule off
   bool end_blends = true;           // "end-blends": at a chain's end a vertex blends two bones, not three
+  double end_power = 6.0;           // its sharpness at a wide end (pipeline/end_blends.hpp); 1: no sharpening
 };
 
 // Every rule's name, in the order above.

@@ -12,11 +12,22 @@
 namespace aiw {
 namespace {
 
-const std::vector<std::string> kKeys = {"resolution",     "alpha",         "max-influences",
-                                        "prune",          "neighbors",     "include-joints",
-                                        "exclude-joints", "disable-rules", "chain-sharpness",
-                                        "verify",         "preview",       "name",
-                                        "anatomy",        "rig",           "map"};
+const std::vector<std::string> kKeys = {"resolution",
+                                        "alpha",
+                                        "max-influences",
+                                        "prune",
+                                        "neighbors",
+                                        "include-joints",
+                                        "exclude-joints",
+                                        "disable-rules",
+                                        "chain-sharpness",
+                                        "end-sharpness",
+                                        "verify",
+                                        "preview",
+                                        "name",
+                                        "anatomy",
+                                        "rig",
+                                        "map"};
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   fail(ErrorKind::Usage, "option " + key + ": " + what);
@@ -144,6 +155,8 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
     if (o.bind.neighbors != 6 && o.bind.neighbors != 26) bad(key, "must be 6 or 26");
   } else if (key == "chain-sharpness") {
     o.bind.joints.rules.chain_power = real(key, s, 1.0, 64.0);
+  } else if (key == "end-sharpness") {
+    o.bind.joints.rules.end_power = real(key, s, 1.0, 64.0);
   } else if (key == "verify") {
     o.verify = boolean(key, s);
   } else if (key == "preview") {
@@ -183,6 +196,7 @@ nlohmann::json JobOptions::to_json() const {
           {"exclude-joints", bind.joints.exclude},
           {"disable-rules", disabled_rules},
           {"chain-sharpness", bind.joints.rules.chain_power},
+          {"end-sharpness", bind.joints.rules.end_power},
           {"verify", verify},
           {"preview", preview},
           {"name", name},
