@@ -25,8 +25,8 @@ struct CaseSpec {
   VulkanContext* gpu = nullptr;  // nullptr: the CPU reference path
   int runs = 3;                  // timed runs after one warm-up
   int threads = 0;               // CPU threads (0: one per core)
-  int candidates = 0;            // BindOptions::candidates (0: every bone's field; K: the K nearest)
-  JointRules joints;             // --include-joints / --exclude-joints of aiw bind
+  int candidates = 0;  // BindOptions::candidates (0: every bone's field; K: the K nearest; kCandidatesAuto: auto)
+  JointRules joints;   // --include-joints / --exclude-joints of aiw bind
 };
 
 // The stages every row reports, in order (bind stages, then "LBS").

@@ -36,6 +36,7 @@
 #include "core/grid.hpp"
 #include "io/anatomy_manifest.hpp"
 #include "io/gltf_io.hpp"
+#include "pipeline/candidates_choice.hpp"
 #include "vk/vk_context.hpp"
 
 using namespace aiw;
@@ -44,7 +45,7 @@ namespace {
 
 const char* kUsage =
     "usage: aiw_bench [--runs N] [--resolutions 64,128,256,384] [--device cpu|gpu|both] [--threads T]\n"
-    "                 [--candidates K] [--include-joints GLOBS] [--exclude-joints GLOBS]\n"
+    "                 [--candidates K|auto] [--include-joints GLOBS] [--exclude-joints GLOBS]\n"
     "                 [--json FILE] [--markdown FILE] [-q] [--anatomy MANIFEST] MODEL [[--anatomy MANIFEST] MODEL]...\n"
     "       aiw_bench --render RUN.json [--markdown FILE]   (re-render the markdown of a saved --json run)\n"
     "       aiw_bench --compare BEFORE.json AFTER.json [--json FILE] [--markdown FILE]   (two saved runs, per stage)\n"
@@ -95,7 +96,7 @@ Args parse(int argc, char** argv) {
     else if (s == "--threads")
       a.threads = parse_int(s, value(), 0, 4096);
     else if (s == "--candidates")
-      a.candidates = parse_int(s, value(), 0, 64);
+      a.candidates = std::string(argv[i + 1]) == "auto" ? (++i, kCandidatesAuto) : parse_int(s, value(), 0, 64);
     else if (s == "--include-joints" || s == "--exclude-joints") {
       std::vector<std::string>& globs = s == "--include-joints" ? a.joints.include : a.joints.exclude;
       const std::string list = value();

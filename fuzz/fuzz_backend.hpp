@@ -13,15 +13,15 @@ namespace aiw {
 class FuzzBackend final : public Backend {
  public:
   bool on_device() const override { return false; }
-  void check_fits(const TriMesh&, int) const override {}
+  void check_fits(const TriMesh&, int, int) const override {}
   VoxelBricks voxelize_skin(const GridSpec&, const TriMesh&, Progress&, double&) override { heavy(); }
   WindowOccupancy voxelize_occupancy(const GridSpec&, const TriMesh&, const std::string&, double&) override { heavy(); }
   SolveOutput solve_distances(const DistanceProblem&, const std::vector<int32_t>&, const std::vector<std::string>&,
                               Progress&, double&) override {
     heavy();
   }
-  std::vector<VertexWeights> weights(const std::vector<uint32_t>&, const std::vector<double>&, int,
-                                     const WeightOptions&, double&) override {
+  std::vector<VertexWeights> weights(const std::vector<uint32_t>&, const std::vector<double>&,
+                                     const std::vector<double>&, int, const WeightOptions&, double&) override {
     heavy();
   }
 

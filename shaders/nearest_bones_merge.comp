@@ -3,6 +3,8 @@
 // group that reached the voxel (a value below FAR: the length of a real path) offers (distance, bone id);
 // the row keeps the K smallest in (distance, bone) order, sorted, UNREACHED / NO_LABEL in empty slots,
 // and the voxel's K-th best is copied to kth_d / kth_b at its slot for the next groups' pruning.
+// The host binds slot_of and the rows one chunk of voxels at a time (so they need not fit one binding):
+// v is the voxel's index within the chunk.
 //
 // Loop limit: bones (at most 64) x K (at most MAX_CANDIDATES_GPU) iterations per invocation.
 #version 450

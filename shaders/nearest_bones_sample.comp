@@ -1,5 +1,7 @@
 // Reads the K best labels of the voxel each skin vertex samples (src/gpu/nearest_bones_gpu.cpp):
 // out[v * k + i] = row[sample[v] * k + i], or UNREACHED / NO_LABEL for a vertex without a voxel (-1).
+// The rows are bound one chunk of voxels at a time (they need not fit one binding): this pass writes the
+// vertices whose voxel lies in [first, first + voxels), and the pass of the first chunk those without one.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "dispatch.glsl"
@@ -14,6 +16,8 @@ layout(std430, binding = 4) writeonly buffer OutB { uint out_b[]; };
 layout(push_constant) uniform Push {
   uint count;  // vertices * k
   uint k;
+  uint first;   // the chunk's first compact voxel (row 0 of the bound rows)
+  uint voxels;  // compact voxels in the chunk
 } pc;
 
 void main() {
@@ -21,6 +25,15 @@ void main() {
   if (i >= pc.count) return;
   const uint v = i / pc.k, slot = i - v * pc.k;
   const int s = sample_voxel[v];
-  out_d[i] = s < 0 ? UNREACHED : row_d[uint(s) * pc.k + slot];
-  out_b[i] = s < 0 ? NO_LABEL : row_b[uint(s) * pc.k + slot];
+  if (s < 0) {
+    if (pc.first == 0) {
+      out_d[i] = UNREACHED;
+      out_b[i] = NO_LABEL;
+    }
+    return;
+  }
+  const uint r = uint(s) - pc.first;  // wraps past the chunk's end for a voxel before it
+  if (uint(s) < pc.first || r >= pc.voxels) return;
+  out_d[i] = row_d[r * pc.k + slot];
+  out_b[i] = row_b[r * pc.k + slot];
 }

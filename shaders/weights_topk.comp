@@ -4,6 +4,7 @@
 //
 //   d_b = D_b / kDistanceUnits + offset          (voxel widths; D_b fixed point, UNREACHED -> no weight)
 //   w_b = (1 / ((1 - alpha) max(d_b, eps) + alpha max(d_b, eps)^2))^2                        (Eq. 2)
+// sum += tail (the Eq. 2 weight of bones beyond the --candidates rows; 0 otherwise),
 // keep the K largest (ties: lower bone first), drop trailing shares w/sum < prune (keeping one),
 // renormalise; out = [count, bone0..7, weightbits0..7] (WEIGHT_RECORD_*, core/shared_constants.h).
 #version 450
@@ -17,6 +18,7 @@ layout(local_size_x = LOCAL_SIZE) in;
 layout(std430, binding = 0) readonly buffer Dist { uint dist[]; };      // vertices x bones
 layout(std430, binding = 1) readonly buffer Offset { double offset[]; };  // per vertex, voxel widths
 layout(std430, binding = 2) writeonly buffer Out { uint result[]; };    // WEIGHT_RECORD_WORDS per vertex
+layout(std430, binding = 3) readonly buffer Tail { double tail[]; };      // per vertex: bones beyond the rows
 
 layout(push_constant) uniform Push {
   double alpha;
@@ -58,6 +60,7 @@ void main() {
       if (n < pc.k) ++n;
     }
   }
+  sum += tail[v];  // after the row, as the CPU adds it
   const uint base = v * WEIGHT_RECORD_WORDS;
   for (uint i = 0; i < WEIGHT_RECORD_WORDS; ++i) result[base + i] = 0u;
   if (!(sum > 0.0) || n == 0) return;

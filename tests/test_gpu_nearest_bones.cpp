@@ -89,3 +89,27 @@ TEST_CASE("gpu nearest bones: the sampled read equals the full rows at the sampl
   p.candidates = int(kMaxCandidatesGpu) + 1;
   CHECK_THROWS_AS(nearest_bones_gpu(*ctx, p), Error);
 }
+
+TEST_CASE("gpu nearest bones: label rows bound in chunks of voxels give the same labels", "[gpu][nearest]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  std::mt19937 rng(31);
+  const test::RandomCase c = test::random_case(rng, 20);
+  REQUIRE(c.graph.size() > 3 * 1024);  // at least four chunks of 1024 voxels
+  DistanceProblem p = test::random_problem(rng, c, 26, 14, 2);
+  p.candidates = 6;
+  GpuDistanceOptions chunked;
+  chunked.label_chunk_voxels = 1024;
+  const NearestBones ref = nearest_bones(p, 6, 2);
+  require_same(nearest_bones_gpu(*ctx, p, nullptr, chunked), ref);
+  std::vector<int32_t> sample;
+  for (int i = 0; i < 500; ++i) sample.push_back(i % 9 == 0 ? -1 : int32_t(rng() % c.graph.size()));
+  const NearestBones read = nearest_bones_gpu_sampled(*ctx, p, sample, nullptr, chunked);
+  for (size_t v = 0; v < sample.size(); ++v)
+    for (size_t s = 0; s < 6; ++s) {
+      const size_t i = v * 6 + s, j = size_t(std::max(0, sample[v])) * 6 + s;
+      CHECK(read.bone[i] == (sample[v] < 0 ? kNoBone : ref.bone[j]));
+      CHECK(read.distance[i] == (sample[v] < 0 ? kUnreached : ref.distance[j]));
+    }
+  test::check_validation_clean(*ctx);
+}

@@ -55,6 +55,11 @@ TEST_CASE("gpu weights: equal the CPU weights bit for bit on random distances", 
     INFO("trial " << trial << " bones " << bones << " K " << o.max_influences);
     require_equal(weights_from_distances_gpu(*ctx, d, offsets, bones, o),
                   weights_from_fixed_point(d, offsets, bones, o));
+    // the weight of bones beyond the --candidates rows (pipeline/candidate_tail.hpp) enters both prunes alike
+    std::vector<double> tail(vertices);
+    for (auto& t : tail) t = rng() % 3 == 0 ? 0.0 : std::uniform_real_distribution<double>(0.0, 1e-3)(rng);
+    require_equal(weights_from_distances_gpu(*ctx, d, offsets, bones, o, nullptr, tail),
+                  weights_from_fixed_point(d, offsets, bones, o, tail));
   }
   test::check_validation_clean(*ctx);
 }

@@ -89,3 +89,23 @@ TEST_CASE("candidates: the Vulkan path binds K below the bone count, byte-identi
     CHECK(verified.influences[p].weights == cpu.influences[p].weights);
   }
 }
+
+TEST_CASE("candidates: auto takes the 8 nearest from 56 bones, every bone below, and the report says why",
+          "[candidates]") {
+  CHECK(choose_candidates(kCandidatesAuto, 55, 4).k == 0);
+  CHECK(choose_candidates(kCandidatesAuto, 56, 4).k == 8);
+  CHECK(choose_candidates(kCandidatesAuto, 80, 8).k == 8);
+  CHECK(choose_candidates(kCandidatesAuto, 4, 4).k == 0);
+  CHECK(choose_candidates(0, 80, 4).k == 0);
+  CHECK(choose_candidates(12, 80, 4).k == 12);
+  CHECK(choose_candidates(12, 12, 4).k == 0);  // K not below the bones: every bone's field
+  CHECK_THAT(choose_candidates(kCandidatesAuto, 48, 4).reason, Catch::Contains("48 bones, fewer than 56"));
+  BindOptions opt;  // the default: auto
+  opt.resolution = 48;
+  Progress quiet(false);
+  const BindResult r = bind(cesium(), nullptr, opt, quiet);
+  CHECK(r.report["options"]["candidates"] == "auto");
+  CHECK(r.report["skins"][0]["distance"]["candidates"] == 0);
+  CHECK_THAT(r.report["skins"][0]["distance"]["candidates_reason"].get<std::string>(),
+             Catch::Contains("every bone's field"));
+}

@@ -99,5 +99,5 @@ TEST_CASE("backend: the options choose the path, once", "[report]") {
   TriMesh tri;
   tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}};
   tri.triangles = {{0, 1, 2}};
-  cpu->check_fits(tri, 2048);  // the CPU has no device limit
+  cpu->check_fits(tri, 2048, 8);  // the CPU has no device limit
 }

@@ -44,10 +44,12 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->default_val(cmd.options.weights.prune)
       ->check(CLI::Range(0.0, 0.99));
   b->add_option("--candidates", cmd.options.candidates,
-                "solve only the K nearest bones of each voxel (exact, both paths; Eq. 2 over those K); 0: every "
-                "bone. At least --max-influences")
-      ->default_val(0)
-      ->check(CLI::Range(0, 64));
+                "solve only the K nearest bones of each voxel (exact, both paths); 0: every bone; auto: 8 from 56 "
+                "bones, else every bone. At least --max-influences")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"auto", std::to_string(kCandidatesAuto)}}))
+      ->type_name("auto|K")
+      ->default_str("auto")
+      ->check(CLI::Range(kCandidatesAuto, 64));
   b->add_option("--neighbors", cmd.options.neighbors, "voxel neighbourhood of the distance: 26 or 6")
       ->default_val(26)
       ->check(CLI::IsMember({6, 26}));

@@ -19,11 +19,14 @@ double eq2_weight(double d, double alpha) {
   return w * w;
 }
 
-static VertexWeights select_top(const double* row, int bones, const WeightOptions& o, std::vector<int>& order,
-                                std::vector<double>& w) {
+// `tail`: Eq. 2 weight of the bones the row does not hold (pipeline/candidate_tail.hpp), added to the sum the
+// prune compares shares against, after the row's own weights (adding 0 changes nothing).
+static VertexWeights select_top(const double* row, int bones, const WeightOptions& o, double tail,
+                                std::vector<int>& order, std::vector<double>& w) {
   w.assign(bones, 0.0);
   double sum = 0;
   for (int b = 0; b < bones; ++b) sum += (w[b] = eq2_weight(row[b], o.alpha));
+  sum += tail;
   VertexWeights out;
   if (!(sum > 0)) return out;
   order.clear();
@@ -62,15 +65,16 @@ void fail_unreached_vertices(const std::vector<size_t>& unreached) {
 }
 
 std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
-                                                  const WeightOptions& o) {
+                                                  const WeightOptions& o, const std::vector<double>& tail) {
   check_weight_options(o, bones);
   const size_t vertices = distances.size() / size_t(bones);
   std::vector<VertexWeights> out(vertices);
   std::vector<int> order;
   std::vector<double> w;
   std::vector<size_t> unreached;
+  if (!tail.empty() && tail.size() != vertices) fail(ErrorKind::Internal, "weights: tail has the wrong size");
   for (size_t v = 0; v < vertices; ++v) {
-    out[v] = select_top(&distances[v * bones], bones, o, order, w);
+    out[v] = select_top(&distances[v * bones], bones, o, tail.empty() ? 0.0 : tail[v], order, w);
     if (out[v].count == 0) unreached.push_back(v);
   }
   if (!unreached.empty()) fail_unreached_vertices(unreached);
@@ -79,11 +83,11 @@ std::vector<VertexWeights> weights_from_distances(const std::vector<double>& dis
 
 std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
                                                     const std::vector<double>& offsets, int bones,
-                                                    const WeightOptions& options) {
+                                                    const WeightOptions& options, const std::vector<double>& tail) {
   std::vector<double> d(distances.size(), std::numeric_limits<double>::infinity());
   for (size_t i = 0; i < distances.size(); ++i)
     if (distances[i] != kUnreached) d[i] = double(distances[i]) / kDistanceUnits + offsets[i / size_t(bones)];
-  return weights_from_distances(d, bones, options);
+  return weights_from_distances(d, bones, options, tail);
 }
 
 }  // namespace aiw

@@ -38,15 +38,18 @@ void check_weight_options(const WeightOptions& options, int bones);
 [[noreturn]] void fail_unreached_vertices(const std::vector<size_t>& vertices);
 
 // distances: row-major vertices x bones, in voxel widths, +inf where a bone does not reach the vertex.
-// Throws aiw::Error(Bind) listing the first vertices that no bone reaches.
+// `tail` (empty, or one per vertex): Eq. 2 weight of bones the rows leave out (the --candidates solve keeps
+// only the K nearest: pipeline/candidate_tail.hpp), added to the total the prune shares are taken of; the
+// kept weights are still normalised over the kept bones. Throws aiw::Error(Bind) listing the first vertices
+// that no bone reaches.
 std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
-                                                  const WeightOptions& options);
+                                                  const WeightOptions& options, const std::vector<double>& tail = {});
 
 // The same from the distance stage's output: `distances` row-major vertices x bones in fixed-point units
 // (kUnreached where unreached), converted to voxel widths as d / kDistanceUnits + offsets[vertex] (the
 // vertex's distance from its sample voxel's centre). The CPU reference of weights_from_distances_gpu.
 std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
                                                     const std::vector<double>& offsets, int bones,
-                                                    const WeightOptions& options);
+                                                    const WeightOptions& options, const std::vector<double>& tail = {});
 
 }  // namespace aiw

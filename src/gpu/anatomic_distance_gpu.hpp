@@ -39,6 +39,7 @@ struct GpuDistanceOptions {
   uint32_t bones_per_group = 0;       // bones solved in the same passes; 0: as many as fit (at most 64)
   uint32_t local_iterations = 8;      // rounds (a forward and a backward sweep) per brick visit, 1..16
   uint32_t max_groups_x = 0;          // workgroups per row of a 2D indirect dispatch; 0: the device limit
+  uint64_t label_chunk_voxels = 0;    // K-nearest label rows bound at once (a multiple of 1024); 0: all that fit
   std::function<void()> after_batch;  // called after each batch of passes (nothing in flight); may throw to stop
 };
 

@@ -30,24 +30,30 @@ uint64_t estimate_bricks(const GridSpec& grid, const TriMesh& skin);
 
 // Device memory of the distance relaxation for `bricks` bricks and one bone at a time: the largest
 // binding (one bone's field) and the total (mirrors the allocations of gpu/anatomic_distance_gpu.cpp).
+// With `labels_k` > 0 (--candidates K, gpu/nearest_bones_gpu.hpp) also the K-nearest solve's: the fields of a
+// group of K bones, the K labels (two words) of every voxel, counted as every slot of the bricks (the
+// traversable voxels are not known before voxelizing; at most that many), each slot's K-th label, and the
+// voxels' slots. The label rows are bound one chunk of voxels at a time, so they add no binding.
 struct DistanceNeed {
   uint64_t binding = 0, total = 0;
+  uint64_t labels = 0;  // of the total: the K-nearest solve's label rows and K-th labels
 };
-DistanceNeed distance_need(uint64_t bricks);
+DistanceNeed distance_need(uint64_t bricks, int labels_k = 0);
 
 struct BindDeviceNeed {
   GridSpec grid;
+  int labels_k = 0;
   VoxelizerNeed voxelizer;
   uint64_t bricks = 0;  // estimated
   DistanceNeed distance;
   uint64_t binding() const { return voxelizer.binding > distance.binding ? voxelizer.binding : distance.binding; }
   uint64_t total() const { return voxelizer.total > distance.total ? voxelizer.total : distance.total; }
 };
-BindDeviceNeed bind_device_need(const DeviceInfo& info, const TriMesh& skin, int resolution);
+BindDeviceNeed bind_device_need(const DeviceInfo& info, const TriMesh& skin, int resolution, int labels_k = 0);
 
-// Fails with Error(Device) when the bind of `skin` at `resolution` cannot fit the device, saying what it
-// needs (the voxelizer's and the estimated distance stage's) and the largest resolution that fits (or
-// --device cpu).
-void check_bind_fits(const VulkanContext& ctx, const TriMesh& skin, int resolution);
+// Fails with Error(Device) when the bind of `skin` at `resolution` (with the K-nearest labels of `labels_k`
+// bones per voxel, 0 for every bone's field) cannot fit the device, saying what it needs (the voxelizer's and
+// the estimated distance stage's) and the largest resolution that fits (or --device cpu).
+void check_bind_fits(const VulkanContext& ctx, const TriMesh& skin, int resolution, int labels_k = 0);
 
 }  // namespace aiw

@@ -14,8 +14,15 @@ struct MergePush {
   uint32_t count, bones, stride, k;
 };
 struct RowSamplePush {
-  uint32_t count, k;
+  uint32_t count, k, first, voxels;
 };
+
+// Compact voxels per chunk of the label rows: as many as one binding holds, a multiple of 1024 (so every
+// chunk's offset is aligned for any storage-buffer offset alignment up to 4 KiB).
+uint64_t chunk_voxels(uint64_t range, uint32_t k, uint64_t voxels) {
+  const uint64_t fit = range / (uint64_t(k) * 4) / 1024 * 1024;
+  return std::max<uint64_t>(1024, std::min(fit, voxels));
+}
 
 // The problem with its bones reordered: metric group after metric group, each in pruning order.
 struct OrderedBones {
@@ -55,17 +62,16 @@ struct NearestSolver {
   detail::Solver solver;
   uint64_t voxels;
   const ComputePipeline* merge;
+  uint64_t chunk;  // compact voxels per binding of the rows (chunk_voxels)
   Buffer row_d, row_b, kth_d, kth_b, slots, ids;
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
       : ctx(c), k(uint32_t(kk)), solver(c, ob.problem, stats, with_group(options, kk)),
         voxels(ob.problem.graph->size()) {
-    const uint64_t range = ctx.info().max_storage_buffer_range, row_bytes = voxels * k * 4;
-    if (row_bytes > range)
-      fail(ErrorKind::Device, "the K nearest bones of " + std::to_string(voxels) + " traversable voxels need " +
-                                  mib(row_bytes) + " per label word on the GPU, more than the device binds at once (" +
-                                  mib(range) + "); lower the resolution or --candidates, or use --device cpu");
+    const uint64_t row_bytes = voxels * k * 4;
+    chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
+    if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
     merge = &ctx.pipeline(shaders::nearest_bones_merge(), 7, sizeof(MergePush));
     row_d = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: distances");
     row_b = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: bones");
@@ -77,6 +83,11 @@ struct NearestSolver {
     solver.bone_ids = ob.ids;
     solver.kth_d = &kth_d;
     solver.kth_b = &kth_b;
+  }
+
+  // The rows of compact voxels [first, first + n) of `buf` as one binding.
+  BufferRange rows(const Buffer& buf, uint64_t first, uint64_t n) const {
+    return BufferRange(buf, first * k * 4, n * k * 4);
   }
 
   static GpuDistanceOptions with_group(GpuDistanceOptions o, int kk) {
@@ -99,10 +110,14 @@ struct NearestSolver {
       solver.solve_group(f, count);
       ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
       CommandRecorder rec(ctx);
-      rec.dispatch(
-          *merge,
-          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, ids, row_d, row_b, kth_d, kth_b},
-          MergePush{uint32_t(voxels), count, uint32_t(solver.stride), k}, voxels);
+      for (uint64_t first = 0; first < voxels; first += chunk) {
+        const uint64_t n = std::min(chunk, voxels - first);
+        rec.dispatch(
+            *merge,
+            {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), BufferRange(slots, first * 4, n * 4),
+             ids, rows(row_d, first, n), rows(row_b, first, n), kth_d, kth_b},
+            MergePush{uint32_t(n), count, uint32_t(solver.stride), k}, n);
+      }
       rec.submit_and_wait();
     }
   }
@@ -177,7 +192,12 @@ NearestBones nearest_bones_gpu_sampled(VulkanContext& ctx, const DistanceProblem
     }
     const ComputePipeline& read = ctx.pipeline(shaders::nearest_bones_sample(), 5, sizeof(RowSamplePush));
     CommandRecorder rec(ctx);
-    rec.dispatch(read, {ns.row_d, ns.row_b, *samples, *out_d, *out_b}, RowSamplePush{uint32_t(words), ns.k}, words);
+    for (uint64_t first = 0; first < ns.voxels; first += ns.chunk) {
+      const uint64_t n = std::min(ns.chunk, ns.voxels - first);
+      rec.dispatch(read, {ns.rows(ns.row_d, first, n), ns.rows(ns.row_b, first, n), *samples, *out_d, *out_b},
+                   RowSamplePush{uint32_t(words), ns.k, uint32_t(first), uint32_t(n)}, words);
+      rec.barrier();
+    }
     rec.submit_and_wait();
     return to_nearest(out_d->download_vector<uint32_t>(words), out_b->download_vector<uint32_t>(words), int(ns.k));
   });

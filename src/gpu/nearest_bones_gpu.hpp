@@ -12,9 +12,11 @@
 // smallest (D_b(v), b), whatever order the device ran the updates in. Metric groups do not prune each other;
 // their K best are merged per voxel on the host (merge_nearest_groups).
 //
-// Errors: as anatomic_distance_gpu; Error(Device) also when the K labels of every voxel do not fit one
-// storage-buffer binding (lavapipe: 128 MiB, about 4 M traversable voxels at K = 8), Error(Usage) for K above
-// kMaxCandidatesGpu.
+// The label rows of all voxels need not fit one storage-buffer binding (lavapipe: 128 MiB, about 4 M traversable
+// voxels at K = 8): the merge and the read-out bind them one chunk of voxels at a time.
+//
+// Errors: as anatomic_distance_gpu (Error(Device) when one bone's field does not fit one binding, or the
+// buffers the device), Error(Usage) for K above kMaxCandidatesGpu.
 #pragma once
 #include <cstdint>
 #include <vector>

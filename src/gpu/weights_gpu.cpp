@@ -27,26 +27,30 @@ constexpr uint32_t kWordsPerVertex = kWeightRecordWords;
 
 std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
                                                       const std::vector<double>& offsets, int bones,
-                                                      const WeightOptions& o, GpuWeightsStats* stats) {
+                                                      const WeightOptions& o, GpuWeightsStats* stats,
+                                                      const std::vector<double>& tail) {
   const auto t0 = std::chrono::steady_clock::now();
   check_weight_options(o, bones);
   if (!ctx.info().shader_float64)
     fail(ErrorKind::Device, ctx.info().name + " has no 64-bit floats (shaderFloat64), which the GPU weights need");
   const size_t nv = offsets.size();
   if (distances.size() != nv * size_t(bones)) fail(ErrorKind::Internal, "distance table has the wrong size");
+  if (!tail.empty() && tail.size() != nv) fail(ErrorKind::Internal, "weights: tail has the wrong size");
   std::vector<VertexWeights> out(nv);
   if (nv == 0) return out;
   Buffer dist(ctx, distances.size() * 4, MemoryUse::DeviceLocal, "distances at the vertices");
   Buffer offs(ctx, nv * 8, MemoryUse::DeviceLocal, "vertex offsets");
   Buffer result(ctx, nv * kWordsPerVertex * 4, MemoryUse::DeviceLocal, "weights");
+  Buffer tails(ctx, nv * 8, MemoryUse::DeviceLocal, "weights of the bones beyond the candidates");
   dist.upload(distances);
   offs.upload(offsets);
-  const ComputePipeline& pipe = ctx.pipeline(shaders::weights_topk(), 3, sizeof(Push));
+  tails.upload(tail.empty() ? std::vector<double>(nv, 0.0) : tail);
+  const ComputePipeline& pipe = ctx.pipeline(shaders::weights_topk(), 4, sizeof(Push));
   Push push{o.alpha,      o.prune,         kMinWeightDistance,         double(kDistanceUnits),
             uint32_t(nv), uint32_t(bones), uint32_t(o.max_influences), 0};
   CommandRecorder rec(ctx);
   rec.timestamp();
-  rec.dispatch(pipe, {dist, offs, result}, push, nv);
+  rec.dispatch(pipe, {dist, offs, result, tails}, push, nv);
   rec.timestamp();
   rec.submit_and_wait();
   if (stats) stats->device_ms = rec.elapsed_ms();

@@ -21,6 +21,7 @@ struct GpuWeightsStats {
 // has no 64-bit floats.
 std::vector<VertexWeights> weights_from_distances_gpu(VulkanContext& ctx, const std::vector<uint32_t>& distances,
                                                       const std::vector<double>& offsets, int bones,
-                                                      const WeightOptions& options, GpuWeightsStats* stats = nullptr);
+                                                      const WeightOptions& options, GpuWeightsStats* stats = nullptr,
+                                                      const std::vector<double>& tail = {});
 
 }  // namespace aiw

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "pipeline/host_need.hpp"
+
 namespace aiw {
 namespace {
 
@@ -10,7 +12,9 @@ class CpuBackend final : public Backend {
  public:
   explicit CpuBackend(int threads) : threads_(threads) {}
   bool on_device() const override { return false; }
-  void check_fits(const TriMesh&, int) const override {}
+  void check_fits(const TriMesh& skin, int resolution, int labels_k) const override {
+    check_host_fits(skin, resolution, labels_k, threads_);
+  }
   VoxelBricks voxelize_skin(const GridSpec& grid, const TriMesh& mesh, Progress& progress, double&) override {
     return voxelize_skin_bricks(grid, mesh, [&](double f) { progress.update(f); });
   }
@@ -22,8 +26,9 @@ class CpuBackend final : public Backend {
     return solve_distances_cpu(problem, sample, threads_, progress);
   }
   std::vector<VertexWeights> weights(const std::vector<uint32_t>& sampled, const std::vector<double>& offsets,
-                                     int bones, const WeightOptions& options, double&) override {
-    return weights_from_fixed_point(sampled, offsets, bones, options);
+                                     const std::vector<double>& tail, int bones, const WeightOptions& options,
+                                     double&) override {
+    return weights_from_fixed_point(sampled, offsets, bones, options, tail);
   }
 
  private:

@@ -29,8 +29,10 @@ class Backend {
   // True when the stages run on a Vulkan device (the report then gives their device time).
   virtual bool on_device() const = 0;
   // Throws Error(Device) before any work when the bind of `skin` at `resolution` cannot fit the device
-  // (gpu/device_need.hpp); the CPU has no such limit.
-  virtual void check_fits(const TriMesh& skin, int resolution) const = 0;
+  // (gpu/device_need.hpp), counting the labels of the `labels_k` nearest bones per voxel where the distance
+  // stage may keep them (0: every bone's field); on the CPU Error(Bind) when those labels would not fit the
+  // machine's memory (pipeline/host_need.hpp).
+  virtual void check_fits(const TriMesh& skin, int resolution, int labels_k) const = 0;
   // Stage 1 for the skin: Exterior / Interior / Boundary per voxel, stored as bricks.
   virtual VoxelBricks voxelize_skin(const GridSpec& grid, const TriMesh& mesh, Progress& progress,
                                     double& device_ms) = 0;
@@ -42,9 +44,10 @@ class Backend {
   virtual SolveOutput solve_distances(const DistanceProblem& problem, const std::vector<int32_t>& sample,
                                       const std::vector<std::string>& bone_names, Progress& progress,
                                       double& device_ms) = 0;
-  // Eq. 2 from the sampled distances (weights_from_fixed_point's contract).
+  // Eq. 2 from the sampled distances (weights_from_fixed_point's contract; `tail` empty or one per vertex).
   virtual std::vector<VertexWeights> weights(const std::vector<uint32_t>& sampled, const std::vector<double>& offsets,
-                                             int bones, const WeightOptions& options, double& device_ms) = 0;
+                                             const std::vector<double>& tail, int bones, const WeightOptions& options,
+                                             double& device_ms) = 0;
 };
 
 // The CPU reference with `threads` workers for the distance (bones in parallel).

@@ -63,7 +63,9 @@ class VerifyingBackend final : public Backend {
  public:
   VerifyingBackend(VulkanContext& ctx, int threads) : ctx_(ctx), device_(make_vulkan_backend(ctx)), threads_(threads) {}
   bool on_device() const override { return true; }
-  void check_fits(const TriMesh& skin, int resolution) const override { device_->check_fits(skin, resolution); }
+  void check_fits(const TriMesh& skin, int resolution, int labels_k) const override {
+    device_->check_fits(skin, resolution, labels_k);
+  }
   VoxelBricks voxelize_skin(const GridSpec& grid, const TriMesh& mesh, Progress& progress, double& device_ms) override {
     VoxelBricks cls = device_->voxelize_skin(grid, mesh, progress, device_ms);
     verify_bricks(cls, voxelize_skin_bricks(grid, mesh));
@@ -86,9 +88,10 @@ class VerifyingBackend final : public Backend {
     return out;
   }
   std::vector<VertexWeights> weights(const std::vector<uint32_t>& sampled, const std::vector<double>& offsets,
-                                     int bones, const WeightOptions& options, double& device_ms) override {
-    std::vector<VertexWeights> vw = device_->weights(sampled, offsets, bones, options, device_ms);
-    verify_weights(vw, weights_from_fixed_point(sampled, offsets, bones, options));
+                                     const std::vector<double>& tail, int bones, const WeightOptions& options,
+                                     double& device_ms) override {
+    std::vector<VertexWeights> vw = device_->weights(sampled, offsets, tail, bones, options, device_ms);
+    verify_weights(vw, weights_from_fixed_point(sampled, offsets, bones, options, tail));
     return vw;
   }
 

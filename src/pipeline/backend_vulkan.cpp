@@ -15,7 +15,9 @@ class VulkanBackend final : public Backend {
  public:
   explicit VulkanBackend(VulkanContext& ctx) : ctx_(ctx) {}
   bool on_device() const override { return true; }
-  void check_fits(const TriMesh& skin, int resolution) const override { check_bind_fits(ctx_, skin, resolution); }
+  void check_fits(const TriMesh& skin, int resolution, int labels_k) const override {
+    check_bind_fits(ctx_, skin, resolution, labels_k);
+  }
   VoxelBricks voxelize_skin(const GridSpec& grid, const TriMesh& mesh, Progress& progress, double& device_ms) override {
     GpuVoxelizeStats st;
     VoxelBricks cls = voxelize_skin_bricks_gpu(ctx_, grid, mesh, &st, [&](double f) { progress.update(f); });
@@ -36,9 +38,10 @@ class VulkanBackend final : public Backend {
     return out;
   }
   std::vector<VertexWeights> weights(const std::vector<uint32_t>& sampled, const std::vector<double>& offsets,
-                                     int bones, const WeightOptions& options, double& device_ms) override {
+                                     const std::vector<double>& tail, int bones, const WeightOptions& options,
+                                     double& device_ms) override {
     GpuWeightsStats st;
-    std::vector<VertexWeights> vw = weights_from_distances_gpu(ctx_, sampled, offsets, bones, options, &st);
+    std::vector<VertexWeights> vw = weights_from_distances_gpu(ctx_, sampled, offsets, bones, options, &st, tail);
     device_ms += st.device_ms;
     return vw;
   }

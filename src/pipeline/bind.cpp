@@ -15,6 +15,12 @@
 namespace aiw {
 namespace {
 
+// The K whose labels the distance stage may keep (the pre-flight counts them): what --candidates chooses for
+// the group's joints, of which the weighted bones are a subset.
+int labels_k(const SkinGroup& group, const BindOptions& opt) {
+  return choose_candidates(opt.candidates, group.skeleton.joints.size(), opt.weights.max_influences).k;
+}
+
 std::string grid_size(const GridSpec& g) {
   return std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z);
 }
@@ -23,7 +29,7 @@ std::string grid_size(const GridSpec& g) {
 void bind_voxels(const GltfDocument& doc, const SkinGroup& group, const Anatomy* anatomy, const BindOptions& opt,
                  Backend& backend, Progress& progress, const std::string& label, SkinBind& s) {
   progress.stage(label + ": weld vertices");
-  s.welded = weld_skin(doc, group, opt.resolution, backend, label);
+  s.welded = weld_skin(doc, group, opt.resolution, backend, label, labels_k(group, opt));
   progress.end();
 
   progress.stage(label + ": voxelize skin at " + grid_size(s.welded.grid));
@@ -67,7 +73,7 @@ void bind_weights(const GltfDocument& doc, const SkinGroup& group, const Anatomy
   progress.stage(label + ": anatomic distance for " + std::to_string(s.bones.bones.size()) + " bones (" +
                  std::to_string(s.graph.graph.size()) + " voxels, " + std::to_string(opt.neighbors) + " neighbours)");
   s.distances = solve_skin_distances(group, s.welded, s.graph, s.bones, s.samples, anatomy, opt.neighbors,
-                                     opt.candidates, backend, progress);
+                                     opt.candidates, opt.weights.max_influences, backend, progress);
   progress.end();
 
   progress.stage(label + ": weights");
@@ -98,9 +104,10 @@ nlohmann::json bind_skin(const GltfDocument& doc, const SkinGroup& group, const 
 
 BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& opt, Progress& progress) {
   if (opt.neighbors != 6 && opt.neighbors != 26) fail(ErrorKind::Usage, "--neighbors must be 6 or 26");
-  if (opt.candidates < 0 || (opt.candidates > 0 && opt.candidates < opt.weights.max_influences))
-    fail(ErrorKind::Usage, "--candidates " + std::to_string(opt.candidates) + " must be 0 (every bone) or at least " +
-                               "--max-influences (" + std::to_string(opt.weights.max_influences) + ")");
+  if (opt.candidates < kCandidatesAuto || (opt.candidates > 0 && opt.candidates < opt.weights.max_influences))
+    fail(ErrorKind::Usage, "--candidates " + std::to_string(opt.candidates) +
+                               " must be auto, 0 (every bone) or at least --max-influences (" +
+                               std::to_string(opt.weights.max_influences) + ")");
   const int threads = opt.threads > 0 ? opt.threads : std::max(1, int(std::thread::hardware_concurrency()));
   const PathChoice path = choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify);
   progress.note("path: " + path.reason);
@@ -121,7 +128,7 @@ void check_bind_fits_device(const GltfDocument& doc, const BindOptions& opt) {
   if (!opt.gpu) return;
   const std::unique_ptr<Backend> backend = make_backend(opt.gpu, false, 1);
   for (const SkinGroup& group : group_skins(doc))
-    weld_skin(doc, group, opt.resolution, *backend, group.label(doc));  // throws when it does not fit
+    weld_skin(doc, group, opt.resolution, *backend, group.label(doc), labels_k(group, opt));  // throws: no fit
 }
 
 }  // namespace aiw

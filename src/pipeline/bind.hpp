@@ -15,6 +15,7 @@
 #include "cpu/weights.hpp"
 #include "io/anatomy_manifest.hpp"
 #include "io/gltf_io.hpp"
+#include "pipeline/candidates_choice.hpp"
 #include "rig/bones.hpp"
 
 namespace aiw {
@@ -29,8 +30,10 @@ struct BindOptions {
   int threads = 0;               // 0: one per hardware thread
   VulkanContext* gpu = nullptr;  // the Vulkan device for the heavy stages; nullptr: the CPU reference
   bool verify = false;           // with gpu: also run the CPU reference and fail on any difference
-  int candidates = 0;            // 0: every bone's field; K >= max_influences: the K nearest bones per voxel
-  bool auto_path = false;        // --device auto: with gpu, take the faster path (pipeline/path_choice.hpp)
+  // kCandidatesAuto (pipeline/candidates_choice.hpp: K = 8 from 56 bones), 0: every bone's field, K >=
+  // max_influences: the K nearest bones per voxel
+  int candidates = kCandidatesAuto;
+  bool auto_path = false;  // --device auto: with gpu, take the faster path (pipeline/path_choice.hpp)
 };
 
 struct BindResult {

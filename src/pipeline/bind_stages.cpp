@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <thread>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "pipeline/candidate_tail.hpp"
+#include "pipeline/candidates_choice.hpp"
 #include "pipeline/chain_weights.hpp"
 #include "pipeline/end_blends.hpp"
 #include "pipeline/sampling.hpp"
@@ -96,7 +99,7 @@ std::vector<int> bone_joints(const SkinBones& bones) {
 }  // namespace
 
 WeldedSkin weld_skin(const GltfDocument& doc, const SkinGroup& group, int resolution, const Backend& backend,
-                     const std::string& label) {
+                     const std::string& label, int labels_k) {
   WeldedSkin w;
   std::vector<std::unordered_map<Vec3Key, uint32_t, Vec3KeyHash>> index(size_t(group.joint_sets));
   for (size_t i = 0; i < doc.primitives.size(); ++i) {
@@ -116,7 +119,7 @@ WeldedSkin weld_skin(const GltfDocument& doc, const SkinGroup& group, int resolu
     w.remap.push_back(std::move(map));
   }
   check_mesh(w.mesh, doc.path + " " + label);
-  backend.check_fits(w.mesh, resolution);
+  backend.check_fits(w.mesh, resolution, labels_k);
   w.grid = make_grid(w.mesh.bbox_min(), w.mesh.bbox_max(), resolution);
   return w;
 }
@@ -213,11 +216,13 @@ VertexSamples sample_vertices(const VoxelGraph& vg, const WeldedSkin& welded, co
 
 SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
                                    const SkinBones& bones, const VertexSamples& samples, const Anatomy* anatomy,
-                                   int neighbors, int candidates, Backend& backend, Progress& progress) {
+                                   int neighbors, int candidates, int max_influences, Backend& backend,
+                                   Progress& progress) {
   DistanceProblem problem;
   problem.graph = &vg.graph;
   problem.neighbors = neighbors;
-  problem.candidates = candidates;
+  const CandidatesChoice choice = choose_candidates(candidates, bones.bones.size(), max_influences);
+  problem.candidates = choice.k;
   std::vector<std::string> bone_names;
   for (const auto& b : bones.bones) {
     std::vector<double> beta_row(anatomy ? anatomy->muscles.size() : 0, 0.0);
@@ -228,12 +233,37 @@ SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& wel
   }
   SkinDistances out;
   out.solved = backend.solve_distances(problem, samples.sample, bone_names, progress, out.device_ms);
+  out.solved.stats["candidates"] = choice.k;
+  out.solved.stats["candidates_reason"] = choice.reason;
+  out.problem = std::move(problem);
   mask_foreign_bones(group, welded.joint_set, bone_joints(bones), out.solved.sampled);
   return out;
 }
 
+// With --candidates: per vertex, the Eq. 2 weight of the bones beyond its row, as the prune needs it
+// (candidate_tail.hpp); the report's distance stats say how many vertices were searched.
+static std::vector<double> weights_left_out(const SkinGroup& group, const WeldedSkin& welded,
+                                            const VertexSamples& samples, SkinDistances& distances,
+                                            const SkinBones& skin_bones, const std::vector<double>& offsets,
+                                            const WeightOptions& options) {
+  if (distances.solved.kth.empty()) return {};
+  LeftOutInput in;
+  in.problem = &distances.problem;
+  in.sampled = &distances.solved.sampled;
+  in.kth = &distances.solved.kth;
+  in.sample = &samples.sample;
+  in.offsets = &offsets;
+  in.allowed = allowed_bones(group, bone_joints(skin_bones));
+  in.joint_set = &welded.joint_set;
+  in.weights = options;
+  in.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  LeftOut lo = left_out_weight(in);
+  distances.solved.stats["left_out"] = {{"vertices_searched", lo.searched}, {"voxels_settled", lo.settled}};
+  return std::move(lo.tail);
+}
+
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
-                         const VertexSamples& samples, const SkinDistances& distances, const SkinBones& skin_bones,
+                         const VertexSamples& samples, SkinDistances& distances, const SkinBones& skin_bones,
                          const WeightOptions& options, const RigRules& rules, Backend& backend) {
   const size_t bones = skin_bones.bones.size();
   const GridSpec& grid = welded.grid;
@@ -245,7 +275,8 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
       offsets[v] = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
     }
   SkinWeights out;
-  out.weights = backend.weights(distances.solved.sampled, offsets, int(bones), options, out.device_ms);
+  const std::vector<double> tail = weights_left_out(group, welded, samples, distances, skin_bones, offsets, options);
+  out.weights = backend.weights(distances.solved.sampled, offsets, tail, int(bones), options, out.device_ms);
   if (rules.chain_boundaries)
     sharpen_between_chains(out.weights, hierarchy_links(group.skeleton, bone_joints(skin_bones)), rules.chain_power,
                            options.prune);

@@ -46,9 +46,10 @@ struct WeldedSkin {
   size_t input_vertices = 0;                 // vertices of the primitives before welding
   GridSpec grid;                             // make_grid over the welded mesh at the bind's resolution
 };
-// Throws Error(Input) for a bad mesh, Error(Device) when the grid does not fit the backend's device.
+// Throws Error(Input) for a bad mesh, Error(Device) when the grid does not fit the backend's device (with the
+// labels of the `labels_k` nearest bones per voxel, 0 for none: Backend::check_fits).
 WeldedSkin weld_skin(const GltfDocument& doc, const SkinGroup& group, int resolution, const Backend& backend,
-                     const std::string& label);
+                     const std::string& label, int labels_k = 0);
 
 // "voxelize skin": stage 1 for the welded skin, kept as the 4^3 bricks that hold a non-exterior voxel
 // (core/voxel_bricks.hpp), so its memory follows the body, not the grid's box.
@@ -126,10 +127,12 @@ VertexSamples sample_vertices(const VoxelGraph& graph, const WeldedSkin& welded,
 struct SkinDistances {
   SolveOutput solved;
   double device_ms = 0;
+  DistanceProblem problem;  // what was solved (its bones' costs and sources: pipeline/candidate_tail.hpp)
 };
 SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,
                                    const SkinBones& bones, const VertexSamples& samples, const Anatomy* anatomy,
-                                   int neighbors, int candidates, Backend& backend, Progress& progress);
+                                   int neighbors, int candidates, int max_influences, Backend& backend,
+                                   Progress& progress);
 
 // "weights": Eq. 2 per welded vertex, then (rule chain-boundaries, pipeline/chain_weights.hpp) the sharper
 // hand-over between bones far apart in the skeleton; and how many vertices each bone weights.
@@ -139,8 +142,9 @@ struct SkinWeights {
   std::vector<size_t> end_blended;        // per bone: its vertices that rule end-blends changed (empty: rule off)
   double device_ms = 0;
 };
+// (With --candidates it adds what the prune searched to distances.solved.stats, "left_out".)
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,
-                         const VertexSamples& samples, const SkinDistances& distances, const SkinBones& bones,
+                         const VertexSamples& samples, SkinDistances& distances, const SkinBones& bones,
                          const WeightOptions& options, const RigRules& rules, Backend& backend);
 
 // The new influences of the group's primitives, in the input's vertex order, each with its own skin's joint

@@ -89,10 +89,15 @@ nlohmann::json bind_report(const std::vector<nlohmann::json>& skins, bool anatom
   nlohmann::json report;
   report["skins"] = skins;
   report["mode"] = anatomy ? "AIW" : "GVB";
-  report["options"] = {{"resolution", opt.resolution},      {"neighbors", opt.neighbors},
-                       {"alpha", opt.weights.alpha},        {"max_influences", opt.weights.max_influences},
-                       {"prune", opt.weights.prune},        {"candidates", opt.candidates},
-                       {"device", opt.gpu ? "gpu" : "cpu"}, {"verify", opt.verify}};
+  report["options"] = {
+      {"resolution", opt.resolution},
+      {"neighbors", opt.neighbors},
+      {"alpha", opt.weights.alpha},
+      {"max_influences", opt.weights.max_influences},
+      {"prune", opt.weights.prune},
+      {"candidates", opt.candidates == kCandidatesAuto ? nlohmann::json("auto") : nlohmann::json(opt.candidates)},
+      {"device", opt.gpu ? "gpu" : "cpu"},
+      {"verify", opt.verify}};
   return report;
 }
 

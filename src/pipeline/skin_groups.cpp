@@ -31,14 +31,21 @@ int SkinGroup::group_joint(int skin, int joint) const {
   return it == map.end() ? -1 : int(it - map.begin());
 }
 
-void mask_foreign_bones(const SkinGroup& group, const std::vector<int>& vertex_joint_set,
-                        const std::vector<int>& bone_joint, std::vector<uint32_t>& sampled) {
-  if (group.joint_sets < 2) return;
+std::vector<std::vector<char>> allowed_bones(const SkinGroup& group, const std::vector<int>& bone_joint) {
+  if (group.joint_sets < 2) return {};
   const size_t nb = bone_joint.size();
   std::vector<std::vector<char>> allowed(size_t(group.joint_sets), std::vector<char>(nb, 0));
   for (size_t k = 0; k < group.skins.size(); ++k)
     for (size_t b = 0; b < nb; ++b)
       allowed[size_t(group.joint_set[k])][b] |= group.local[k][size_t(bone_joint[b])] >= 0;
+  return allowed;
+}
+
+void mask_foreign_bones(const SkinGroup& group, const std::vector<int>& vertex_joint_set,
+                        const std::vector<int>& bone_joint, std::vector<uint32_t>& sampled) {
+  if (group.joint_sets < 2) return;
+  const size_t nb = bone_joint.size();
+  const std::vector<std::vector<char>> allowed = allowed_bones(group, bone_joint);
   for (size_t v = 0; v < vertex_joint_set.size(); ++v)
     for (size_t b = 0; b < nb; ++b)
       if (!allowed[size_t(vertex_joint_set[v])][b]) sampled[v * nb + b] = kUnreached;

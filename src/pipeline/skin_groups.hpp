@@ -41,6 +41,9 @@ std::vector<SkinGroup> group_skins(const GltfDocument& doc);
 // A vertex may only take weight from its own skin's joints: where the group's skins list different joints, sets
 // the sampled distances (row-major vertices x bones, as SolveOutput::sampled) of every bone whose group joint
 // (`bone_joint`) is not in the vertex's joint set (`vertex_joint_set`, per vertex) to kUnreached.
+// [joint set][bone]: whether the bone's group joint (`bone_joint`) is one of that joint set's; empty when the
+// group has one joint set (every bone may weight every vertex).
+std::vector<std::vector<char>> allowed_bones(const SkinGroup& group, const std::vector<int>& bone_joint);
 void mask_foreign_bones(const SkinGroup& group, const std::vector<int>& vertex_joint_set,
                         const std::vector<int>& bone_joint, std::vector<uint32_t>& sampled);
 

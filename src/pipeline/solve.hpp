@@ -19,8 +19,12 @@ class VulkanContext;
 struct SolveOutput {
   std::vector<uint32_t> sampled;  // row-major vertices x bones, kUnreached where unreached
   std::vector<int64_t> reached;   // per bone: reached voxels, -1 where the path does not count them
-  nlohmann::json stats;           // path-specific figures (GPU: passes, brick visits, device ms)
-  double device_ms = 0;           // GPU time of the relaxation passes (0 on the CPU)
+  // --candidates K (solve_nearest.hpp) only, else empty: per vertex the K-th label's distance at its sample
+  // voxel (every bone not in `sampled` is at least that far), kUnreached where the voxel holds fewer than K
+  // labels (no other bone reaches it) or the vertex has no voxel.
+  std::vector<uint32_t> kth;
+  nlohmann::json stats;  // path-specific figures (GPU: passes, brick visits, device ms)
+  double device_ms = 0;  // GPU time of the relaxation passes (0 on the CPU)
 };
 
 // `sample`: per vertex, the compact voxel whose distances it reads (or -1).

@@ -13,9 +13,11 @@ template <class RowOf>
 void scatter_labels(const NearestBones& near, size_t nv, size_t nb, RowOf row_of, SolveOutput& out) {
   const size_t k = size_t(near.k);
   out.sampled.assign(nv * nb, kUnreached);
+  out.kth.assign(nv, kUnreached);
   for (size_t v = 0; v < nv; ++v) {
     const int64_t r = row_of(v);
     if (r < 0) continue;
+    out.kth[v] = near.distance[size_t(r) * k + k - 1];
     for (size_t s = 0; s < k; ++s) {
       const size_t i = size_t(r) * k + s;
       if (near.bone[i] != kNoBone) out.sampled[v * nb + near.bone[i]] = near.distance[i];

@@ -1,0 +1,23 @@
+// --candidates auto (candidates_choice.hpp).
+#include "pipeline/candidates_choice.hpp"
+
+#include <algorithm>
+
+namespace aiw {
+
+CandidatesChoice choose_candidates(int option, size_t bones, int max_influences) {
+  if (option == 0) return {0, "--candidates 0: every bone's field"};
+  if (option > 0)
+    return {size_t(option) < bones ? option : 0,
+            size_t(option) < bones ? "--candidates " + std::to_string(option) + ": the K nearest bones per voxel"
+                                   : "--candidates " + std::to_string(option) + " is not below the " +
+                                         std::to_string(bones) + " bones: every bone's field"};
+  const int k = std::max(kAutoCandidates, max_influences);
+  if (bones >= kAutoCandidatesFromBones && size_t(k) < bones)
+    return {k, "auto: " + std::to_string(bones) + " bones, at least " + std::to_string(kAutoCandidatesFromBones) +
+                   ": the " + std::to_string(k) + " nearest bones per voxel"};
+  return {0, "auto: " + std::to_string(bones) + " bones, fewer than " + std::to_string(kAutoCandidatesFromBones) +
+                 ": every bone's field"};
+}
+
+}  // namespace aiw

@@ -1,0 +1,27 @@
+// How many bones the distance stage solves per voxel (--candidates, default auto): every bone's whole field,
+// or each voxel's K nearest (cpu/nearest_bones_pruned.hpp, gpu/nearest_bones_gpu.hpp).
+//
+// The K-nearest solve cannot prune its first K bones (nothing is known ahead of them) and pays for each label
+// it keeps, so it is faster than every bone's field only when the rig has several times K bones. auto takes
+// K = 8 (at least --max-influences) from kAutoCandidatesFromBones weighted bones in the skin, else every bone;
+// the threshold was measured with aiw_bench on one rig with its bones selected by --exclude-joints
+// (benchmarks/RESULTS.md section 12).
+#pragma once
+#include <cstddef>
+#include <string>
+
+namespace aiw {
+
+constexpr int kCandidatesAuto = -1;              // --candidates auto
+constexpr int kAutoCandidates = 8;               // K that auto takes
+constexpr size_t kAutoCandidatesFromBones = 56;  // bones from which auto takes K (RESULTS.md section 12)
+
+struct CandidatesChoice {
+  int k = 0;           // 0: every bone's field; else the K nearest per voxel
+  std::string reason;  // for the report
+};
+
+// The solve for `bones` weighted bones: `option` is --candidates (kCandidatesAuto, 0 or K >= max_influences).
+CandidatesChoice choose_candidates(int option, size_t bones, int max_influences);
+
+}  // namespace aiw
