@@ -115,7 +115,8 @@ class Context {
 // A Dijkstra backwards from one voxel over one metric group's costs (candidate_tail.hpp): R(x) is the cost of
 // the cheapest path from x to the start, so a step from x back to its neighbour y costs entering x. Settled
 // one level (kDistanceUnits) at a time; every step costs at least one level, so after level L every voxel
-// with R < (L + 1) units is settled and final, and a bone whose source it reaches first has D_b = R there.
+// with R < (L + 1) units is settled and final, and a bone's D_b is the least R of its source voxels settled in
+// the first level that holds one (a level's voxels come in any order).
 struct ReverseSearch {
   const DistanceProblem& p;
   const std::vector<std::array<uint32_t, 3>>& costs;
