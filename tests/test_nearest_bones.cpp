@@ -185,3 +185,30 @@ TEST_CASE("nearest bones: the pruning order is a permutation that starts at the 
   std::sort(order.begin(), order.end());
   CHECK(order == group);
 }
+
+TEST_CASE("nearest bones: the pruned solve read at some voxels equals the full rows there, with the same counts",
+          "[distance][nearest]") {
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 8; ++trial) {
+    const RandomCase c = random_case(rng, 8 + trial % 4);
+    if (c.graph.size() < 2) continue;
+    const DistanceProblem p = random_problem(rng, c, 26, 6 + trial, 1 + trial % 3);
+    const int k = 2 + trial % 3;
+    const NearestBones full = nearest_bones_pruned(p, k, 2);
+    std::vector<int32_t> at;
+    for (int i = 0; i < 60; ++i) at.push_back(i % 5 == 0 ? -1 : int32_t(rng() % c.graph.size()));
+    std::vector<int64_t> reached;
+    const NearestBones part = nearest_bones_pruned_at(p, k, 2, at, reached);
+    std::vector<int64_t> counted(p.bones(), 0);
+    for (uint16_t b : full.bone)
+      if (b != kNoBone) ++counted[b];
+    INFO("trial " << trial << " k " << k);
+    if (bones_by_metric(p).size() == 1) CHECK(reached == counted);  // else counted per metric group
+    for (size_t v = 0; v < at.size(); ++v)
+      for (size_t s = 0; s < size_t(k); ++s) {
+        const size_t i = v * size_t(k) + s, j = size_t(std::max(0, at[v])) * size_t(k) + s;
+        REQUIRE(part.bone[i] == (at[v] < 0 ? kNoBone : full.bone[j]));
+        REQUIRE(part.distance[i] == (at[v] < 0 ? kUnreached : full.distance[j]));
+      }
+  }
+}

@@ -193,8 +193,11 @@ std::vector<uint32_t> pruning_order(const DistanceProblem& p, const std::vector<
   return order;
 }
 
-NearestBones nearest_bones_pruned_in_group(const DistanceProblem& p, const std::vector<uint32_t>& group, int k,
-                                           int threads, const NearestProgress& progress) {
+namespace {
+
+// The K best labels of every voxel among the bones of `group` (nearest_bones_pruned_in_group's, as rows).
+Rows solve_group_rows(const DistanceProblem& p, const std::vector<uint32_t>& group, int k, int threads,
+                      const NearestProgress& progress) {
   check_metric_group(p, group, k);
   const std::vector<uint32_t> order = pruning_order(p, group);
   Rows rows(p.graph->size(), k);
@@ -212,7 +215,41 @@ NearestBones nearest_bones_pruned_in_group(const DistanceProblem& p, const std::
     pool.give(std::move(w));
     if (progress) progress(double(++finished) / double(order.size()));
   });
-  return to_nearest(rows);
+  return rows;
+}
+
+// Rows `at` of `rows` (-1: an empty row); adds each label's bone to `reached` (every voxel's rows).
+NearestBones rows_at(const Rows& rows, const std::vector<int32_t>& at, std::vector<int64_t>& reached) {
+  const size_t k = size_t(rows.k);
+  for (uint64_t w : rows.slot)
+    if (w != kEmpty) ++reached[w & 0xFFFF];
+  NearestBones out;
+  out.k = rows.k;
+  out.distance.assign(at.size() * k, kUnreached);
+  out.bone.assign(at.size() * k, kNoBone);
+  for (size_t v = 0; v < at.size(); ++v) {
+    if (at[v] < 0) continue;
+    for (size_t i = 0; i < k; ++i) {
+      const uint64_t w = rows.slot[size_t(at[v]) * k + i];
+      out.distance[v * k + i] = w == kEmpty ? kUnreached : uint32_t(w >> 16);
+      out.bone[v * k + i] = w == kEmpty ? kNoBone : uint16_t(w & 0xFFFF);
+    }
+  }
+  return out;
+}
+
+// Progress of a whole problem from one metric group's (`before` bones done, `share` in this group).
+NearestProgress group_progress(const NearestProgress& progress, double before, double share, double bones) {
+  return [=](double f) {
+    if (progress) progress((before + f * share) / bones);
+  };
+}
+
+}  // namespace
+
+NearestBones nearest_bones_pruned_in_group(const DistanceProblem& p, const std::vector<uint32_t>& group, int k,
+                                           int threads, const NearestProgress& progress) {
+  return to_nearest(solve_group_rows(p, group, k, threads, progress));
 }
 
 NearestBones nearest_bones_pruned(const DistanceProblem& p, int k, int threads, const NearestProgress& progress) {
@@ -223,15 +260,34 @@ NearestBones nearest_bones_pruned(const DistanceProblem& p, int k, int threads, 
   std::vector<NearestBones> parts;
   size_t done = 0;
   for (const auto& group : groups) {
-    const double before = double(done), share = double(group.size());
-    auto report = [&](double f) {
-      if (progress) progress((before + f * share) / double(p.bones()));
-    };
-    parts.push_back(nearest_bones_pruned_in_group(p, group, k, threads, report));
+    parts.push_back(nearest_bones_pruned_in_group(
+        p, group, k, threads, group_progress(progress, double(done), double(group.size()), double(p.bones()))));
     done += group.size();
   }
   if (parts.size() == 1) return std::move(parts[0]);
   return merge_nearest_groups(parts, p.graph->size(), k);
+}
+
+NearestBones nearest_bones_pruned_at(const DistanceProblem& p, int k, int threads, const std::vector<int32_t>& at,
+                                     std::vector<int64_t>& reached, const NearestProgress& progress) {
+  if (!p.graph) fail(ErrorKind::Internal, "nearest bones: no graph");
+  neighbor_offsets(p.neighbors);
+  for (int32_t v : at)
+    if (v >= 0 && size_t(v) >= p.graph->size()) fail(ErrorKind::Internal, "nearest bones: voxel out of range");
+  const std::vector<std::vector<uint32_t>> groups = bones_by_metric(p);
+  if (groups.empty()) fail(ErrorKind::Internal, "nearest bones: no bones");
+  reached.assign(p.bones(), 0);
+  std::vector<NearestBones> parts;
+  size_t done = 0;
+  for (const auto& group : groups) {  // each group's rows are freed once read
+    parts.push_back(
+        rows_at(solve_group_rows(p, group, k, threads,
+                                 group_progress(progress, double(done), double(group.size()), double(p.bones()))),
+                at, reached));
+    done += group.size();
+  }
+  if (parts.size() == 1) return std::move(parts[0]);
+  return merge_nearest_groups(parts, at.size(), k);
 }
 
 }  // namespace aiw

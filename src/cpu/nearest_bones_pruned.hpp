@@ -44,6 +44,13 @@ NearestBones nearest_bones_pruned_in_group(const DistanceProblem& problem, const
 NearestBones nearest_bones_pruned(const DistanceProblem& problem, int k, int threads,
                                   const NearestProgress& progress = {});
 
+// The same labels at `at` only (compact voxels, -1: an empty row): row v of the result is voxel at[v]'s, and
+// reached[b] counts the voxels holding bone b among the K nearest of its metric group (with one group: among
+// their K nearest). Each metric group's labels of every voxel
+// are freed once read, so the solve holds one group's rows and the rows at `at`, not every voxel's twice.
+NearestBones nearest_bones_pruned_at(const DistanceProblem& problem, int k, int threads, const std::vector<int32_t>& at,
+                                     std::vector<int64_t>& reached, const NearestProgress& progress = {});
+
 // The order bones of `group` are solved in: by the distance of the centre of their source voxels from the
 // mean of those centres, nearest first (ties by group position); bones without sources last.
 std::vector<uint32_t> pruning_order(const DistanceProblem& problem, const std::vector<uint32_t>& group);

@@ -33,6 +33,14 @@ std::string show_label(const NearestBones& n, size_t i, const std::vector<std::s
 
 }  // namespace
 
+static nlohmann::json cpu_stats(int k, const DistanceProblem& problem, int threads) {
+  return {{"path", "cpu"},
+          {"algorithm", "per-bone Dijkstra pruned to the K nearest bones per voxel (bucket queue)"},
+          {"candidates", k},
+          {"metric_groups", bones_by_metric(problem).size()},
+          {"threads", threads}};
+}
+
 // The CPU path's output from the labels of every voxel.
 static SolveOutput cpu_output(const NearestBones& near, const DistanceProblem& problem,
                               const std::vector<int32_t>& sample, int threads) {
@@ -42,20 +50,25 @@ static SolveOutput cpu_output(const NearestBones& near, const DistanceProblem& p
     if (b != kNoBone) ++out.reached[b];
   scatter_labels(
       near, sample.size(), problem.bones(), [&](size_t v) { return int64_t(sample[v]); }, out);
-  out.stats = {{"path", "cpu"},
-               {"algorithm", "per-bone Dijkstra pruned to the K nearest bones per voxel (bucket queue)"},
-               {"candidates", near.k},
-               {"metric_groups", bones_by_metric(problem).size()},
-               {"threads", threads}};
+  out.stats = cpu_stats(near.k, problem, threads);
   return out;
 }
 
 SolveOutput solve_nearest_cpu(const DistanceProblem& problem, const std::vector<int32_t>& sample, int threads,
                               Progress& progress) {
   progress.check_cancelled();
-  const NearestBones near =
-      nearest_bones_pruned(problem, problem.candidates, threads, [&](double f) { progress.update(f); });
-  return cpu_output(near, problem, sample, threads);
+  if (bones_by_metric(problem).size() > 1) {  // reached_voxels counts the merged rows of every voxel
+    const NearestBones near =
+        nearest_bones_pruned(problem, problem.candidates, threads, [&](double f) { progress.update(f); });
+    return cpu_output(near, problem, sample, threads);
+  }
+  SolveOutput out;  // one metric group: only the sampled rows outlive the solve
+  const NearestBones near = nearest_bones_pruned_at(problem, problem.candidates, threads, sample, out.reached,
+                                                    [&](double f) { progress.update(f); });
+  scatter_labels(
+      near, sample.size(), problem.bones(), [](size_t v) { return int64_t(v); }, out);
+  out.stats = cpu_stats(near.k, problem, threads);
+  return out;
 }
 
 static nlohmann::json gpu_stats(const GpuDistanceStats& stats, const DistanceProblem& problem) {
