@@ -14,8 +14,11 @@
 namespace aiw {
 
 uint64_t nearest_host_need(uint64_t bricks, int k, int threads) {
+  // per voxel: K labels and the K-th distance; per worker a distance field and settled marks for the solve and
+  // for the prune's backward searches (pipeline/candidate_tail.hpp); and the rest of a bind (the graph, the
+  // voxelizer's bricks), measured at 31 bytes per traversable voxel (benchmarks/RESULTS.md section 11)
   const uint64_t voxels = bricks * kVoxelBrickVoxels;
-  return voxels * (uint64_t(k) * 8 + 4 + uint64_t(threads) * (4 + 1));
+  return voxels * (uint64_t(k) * 8 + 4 + uint64_t(threads) * 2 * (4 + 1) + 31);
 }
 
 void check_host_fits(const TriMesh& skin, int resolution, int labels_k, int threads) {

@@ -2,7 +2,8 @@
 // labels fit the machine's memory, decided before anything is voxelized.
 //
 // The CPU K-nearest solve (cpu/nearest_bones_pruned.hpp) keeps K labels of 8 bytes and one K-th distance of 4
-// bytes per traversable voxel, besides each worker's distance field (4 bytes per voxel) and settled marks (1).
+// bytes per traversable voxel, besides each worker's distance field (4 bytes per voxel) and settled marks (1),
+// the same again for the prune's backward searches, and the rest of the bind (about 31 bytes per voxel).
 // The traversable voxels are not known yet; they are at most every voxel of the bricks that hold one, which
 // gpu/device_need.hpp estimates from the skin voxelized on the brick cells. Every bone's field (--candidates
 // 0) needs only the workers' fields, which is not checked.
