@@ -99,6 +99,9 @@ TEST_CASE("candidates: auto takes the 8 nearest from 56 bones, every bone below,
   CHECK(choose_candidates(0, 80, 4).k == 0);
   CHECK(choose_candidates(12, 80, 4).k == 12);
   CHECK(choose_candidates(12, 12, 4).k == 0);  // K not below the bones: every bone's field
+  // skins with different joint sets: a vertex may take only its own skin's bones, so every bone's field
+  CHECK(choose_candidates(kCandidatesAuto, 80, 4, 2).k == 0);
+  CHECK(choose_candidates(12, 80, 4, 2).k == 0);
   CHECK_THAT(choose_candidates(kCandidatesAuto, 48, 4).reason, Catch::Contains("48 bones, fewer than 56"));
   BindOptions opt;  // the default: auto
   opt.resolution = 48;

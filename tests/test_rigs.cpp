@@ -82,6 +82,29 @@ TEST_CASE("rigs: a detached helmet in its own skin with no joint follows the hea
   CHECK(dominant_counts(doc, 0, [](const glm::vec3& p) { return p.y < 1; }).count("root") == 1);
 }
 
+TEST_CASE("rigs: --candidates K solves every bone when the skins have different joint sets", "[rigs]") {
+  // the helmet's skin lists only the root, whose voxels are far from it: the K nearest bones of every helmet
+  // voxel are the body's head and spine, none of which the helmet may take
+  Character c = helmet_character();
+  c.skins[1] = {c.skins[0][0]};
+  test::TempDir all_dir("aiw-rigs"), k_dir("aiw-rigs");
+  const GltfDocument all = bind_character(c, all_dir, "--max-influences 1 --candidates 0");
+  const auto report = k_dir / "report.json";
+  const GltfDocument k =
+      bind_character(c, k_dir, "--max-influences 1 --candidates 1 --report " + test::shell_quote(report.string()));
+  std::ifstream in(report);
+  const nlohmann::json r = nlohmann::json::parse(in);
+  CHECK_THAT(r["skins"][0]["distance"]["candidates_reason"].get<std::string>(),
+             Catch::Contains("different joint sets"));
+  REQUIRE(k.primitives.size() == all.primitives.size());
+  for (size_t p = 0; p < k.primitives.size(); ++p) {
+    CHECK(k.primitives[p].original_joints == all.primitives[p].original_joints);
+    CHECK(k.primitives[p].original_weights == all.primitives[p].original_weights);
+  }
+  CHECK(dominant_counts(k, 1, [](const glm::vec3&) { return true; }) ==
+        std::map<std::string, int>{{"root", int(k.primitives[1].positions.size())}});
+}
+
 TEST_CASE("rigs: stored NaN weights do not stop a bind, and compare skips them in the reference", "[rigs]") {
   test::TempDir dir("aiw-rigs");
   Character c = helmet_character();

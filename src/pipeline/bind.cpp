@@ -18,7 +18,8 @@ namespace {
 // The K whose labels the distance stage may keep (the pre-flight counts them): what --candidates chooses for
 // the group's joints, of which the weighted bones are a subset.
 int labels_k(const SkinGroup& group, const BindOptions& opt) {
-  return choose_candidates(opt.candidates, group.skeleton.joints.size(), opt.weights.max_influences).k;
+  return choose_candidates(opt.candidates, group.skeleton.joints.size(), opt.weights.max_influences, group.joint_sets)
+      .k;
 }
 
 std::string grid_size(const GridSpec& g) {

@@ -221,7 +221,7 @@ SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& wel
   DistanceProblem problem;
   problem.graph = &vg.graph;
   problem.neighbors = neighbors;
-  const CandidatesChoice choice = choose_candidates(candidates, bones.bones.size(), max_influences);
+  const CandidatesChoice choice = choose_candidates(candidates, bones.bones.size(), max_influences, group.joint_sets);
   problem.candidates = choice.k;
   std::vector<std::string> bone_names;
   for (const auto& b : bones.bones) {

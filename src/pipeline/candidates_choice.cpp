@@ -5,8 +5,11 @@
 
 namespace aiw {
 
-CandidatesChoice choose_candidates(int option, size_t bones, int max_influences) {
+CandidatesChoice choose_candidates(int option, size_t bones, int max_influences, int joint_sets) {
   if (option == 0) return {0, "--candidates 0: every bone's field"};
+  if (joint_sets > 1)
+    return {0, "skins with " + std::to_string(joint_sets) +
+                   " different joint sets (a vertex takes only its own skin's bones): every bone's field"};
   if (option > 0)
     return {size_t(option) < bones ? option : 0,
             size_t(option) < bones ? "--candidates " + std::to_string(option) + ": the K nearest bones per voxel"

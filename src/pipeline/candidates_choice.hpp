@@ -22,6 +22,10 @@ struct CandidatesChoice {
 };
 
 // The solve for `bones` weighted bones: `option` is --candidates (kCandidatesAuto, 0 or K >= max_influences).
-CandidatesChoice choose_candidates(int option, size_t bones, int max_influences);
+// `joint_sets`: how many different joint sets the skins of the group have (SkinGroup::joint_sets). With more
+// than one, a vertex may take weight only from its own skin's bones, and the K nearest of all bones could all
+// be another skin's (a helmet's skin over the head joint only): every bone's field is solved then, whatever
+// the option.
+CandidatesChoice choose_candidates(int option, size_t bones, int max_influences, int joint_sets = 1);
 
 }  // namespace aiw
