@@ -33,8 +33,7 @@ static VertexWeights select_top(const double* row, int bones, const WeightOption
   for (int b = 0; b < bones; ++b)
     if (w[b] > 0) order.push_back(b);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return w[a] != w[b] ? w[a] > w[b] : a < b; });
-  int keep = std::min<int>(int(order.size()), o.max_influences);
-  while (keep > 1 && w[order[keep - 1]] / sum < o.prune) --keep;
+  const int keep = pruned_count(int(order.size()), sum, o, [&](int r) { return w[order[size_t(r)]]; });
   double kept = 0;
   for (int k = 0; k < keep; ++k) kept += w[order[k]];
   out.count = keep;

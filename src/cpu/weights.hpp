@@ -32,6 +32,16 @@ struct VertexWeights {
   std::array<float, kMaxInfluences> weight{};   // sum exactly 1 in float arithmetic up to 1e-7
 };
 
+// The prune: of `ranked` influences in decreasing weight order (`weight_at_rank(r)`, r = 0 the largest), how
+// many are kept: at most max_influences, dropping from the end those whose share of `sum` is under the prune.
+// The one rule both the weights and the --candidates tail (pipeline/candidate_tail.hpp) apply.
+template <class WeightAtRank>
+int pruned_count(int ranked, double sum, const WeightOptions& o, WeightAtRank weight_at_rank) {
+  int keep = ranked < o.max_influences ? ranked : o.max_influences;
+  while (keep > 1 && weight_at_rank(keep - 1) / sum < o.prune) --keep;
+  return keep;
+}
+
 // Throws aiw::Error(Usage) for options out of range and Error(Bind) for bones <= 0.
 void check_weight_options(const WeightOptions& options, int bones);
 // Throws aiw::Error(Bind) listing the first of the vertices that no bone reaches.

@@ -70,9 +70,7 @@ int kept_count(const std::vector<double>& w, double tail, const WeightOptions& o
   }
   sum += tail;
   std::sort(top.begin(), top.end(), std::greater<double>());
-  int keep = std::min<int>(int(top.size()), o.max_influences);
-  while (keep > 1 && top[size_t(keep) - 1] / sum < o.prune) --keep;
-  return keep;
+  return pruned_count(int(top.size()), sum, o, [&](int r) { return top[size_t(r)]; });
 }
 
 class Context {

@@ -99,11 +99,15 @@ SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem,
                                   std::to_string(c.z) + "): GPU " + show(fields[b][i]) + ", CPU " + show(cpu_value[b]) +
                                   " (fixed-point units, " + std::to_string(kDistanceUnits) + " per voxel)");
   }
-  cpu.stats["verified"] = "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone";
-  cpu.stats["gpu_passes"] = stats.passes;
-  cpu.stats["gpu_device_ms"] = stats.device_ms;
-  cpu.device_ms = stats.device_ms;
+  mark_verified(cpu, stats, "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone");
   return cpu;
+}
+
+void mark_verified(SolveOutput& cpu, const GpuDistanceStats& gpu, const std::string& what) {
+  cpu.stats["verified"] = what;
+  cpu.stats["gpu_passes"] = gpu.passes;
+  cpu.stats["gpu_device_ms"] = gpu.device_ms;
+  cpu.device_ms = gpu.device_ms;
 }
 
 }  // namespace aiw

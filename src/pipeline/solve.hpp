@@ -15,6 +15,7 @@
 namespace aiw {
 
 class VulkanContext;
+struct GpuDistanceStats;
 
 struct SolveOutput {
   std::vector<uint32_t> sampled;  // row-major vertices x bones, kUnreached where unreached
@@ -38,5 +39,9 @@ SolveOutput solve_distances_gpu(VulkanContext& ctx, const DistanceProblem& probl
 // GPU's passes and device time.
 SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem, const std::vector<int32_t>& sample,
                              int threads, const std::vector<std::string>& bone_names, Progress& progress);
+
+// What a --verify run returns once both paths agreed: the CPU result `cpu`, with `what` was compared and the
+// GPU's passes and device time (verify_distances and verify_nearest).
+void mark_verified(SolveOutput& cpu, const GpuDistanceStats& gpu, const std::string& what);
 
 }  // namespace aiw

@@ -120,10 +120,7 @@ SolveOutput verify_nearest(VulkanContext& ctx, const DistanceProblem& problem, c
                                   " (fixed-point units, " + std::to_string(kDistanceUnits) + " per voxel)");
   }
   SolveOutput cpu = cpu_output(ref, problem, sample, threads);
-  cpu.stats["verified"] = "the GPU K nearest bones equal the CPU's at every voxel";
-  cpu.stats["gpu_passes"] = stats.passes;
-  cpu.stats["gpu_device_ms"] = stats.device_ms;
-  cpu.device_ms = stats.device_ms;
+  mark_verified(cpu, stats, "the GPU K nearest bones equal the CPU's at every voxel");
   return cpu;
 }
 
