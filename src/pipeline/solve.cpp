@@ -55,16 +55,7 @@ SolveOutput solve_distances_gpu(VulkanContext& ctx, const DistanceProblem& probl
   SolveOutput out;
   out.sampled = anatomic_distance_gpu_sampled(ctx, problem, sample, &stats, options);
   out.reached.assign(problem.bones(), -1);
-  out.stats = {{"path", "gpu"},
-               {"algorithm", "brick relaxation"},
-               {"bone_groups", stats.bone_groups},
-               {"bricks", stats.bricks},
-               {"passes", stats.passes},
-               {"brick_visits", stats.brick_visits},
-               {"voxel_updates", stats.voxel_updates},
-               {"max_active", stats.max_active},
-               {"device_ms", stats.device_ms},
-               {"wall_ms", stats.wall_ms}};
+  out.stats = gpu_solve_stats(stats, "brick relaxation");
   out.device_ms = stats.device_ms;
   return out;
 }
@@ -101,6 +92,19 @@ SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem,
   }
   mark_verified(cpu, stats, "the GPU distance fields equal the CPU Dijkstra at every voxel of every bone");
   return cpu;
+}
+
+nlohmann::json gpu_solve_stats(const GpuDistanceStats& stats, const std::string& algorithm) {
+  return {{"path", "gpu"},
+          {"algorithm", algorithm},
+          {"bone_groups", stats.bone_groups},
+          {"bricks", stats.bricks},
+          {"passes", stats.passes},
+          {"brick_visits", stats.brick_visits},
+          {"voxel_updates", stats.voxel_updates},
+          {"max_active", stats.max_active},
+          {"device_ms", stats.device_ms},
+          {"wall_ms", stats.wall_ms}};
 }
 
 void mark_verified(SolveOutput& cpu, const GpuDistanceStats& gpu, const std::string& what) {

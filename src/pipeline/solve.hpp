@@ -40,6 +40,9 @@ SolveOutput solve_distances_gpu(VulkanContext& ctx, const DistanceProblem& probl
 SolveOutput verify_distances(VulkanContext& ctx, const DistanceProblem& problem, const std::vector<int32_t>& sample,
                              int threads, const std::vector<std::string>& bone_names, Progress& progress);
 
+// The report's figures of a GPU distance solve (passes, brick visits, device ms), "algorithm" as given.
+nlohmann::json gpu_solve_stats(const GpuDistanceStats& stats, const std::string& algorithm);
+
 // What a --verify run returns once both paths agreed: the CPU result `cpu`, with `what` was compared and the
 // GPU's passes and device time (verify_distances and verify_nearest).
 void mark_verified(SolveOutput& cpu, const GpuDistanceStats& gpu, const std::string& what);

@@ -72,18 +72,10 @@ SolveOutput solve_nearest_cpu(const DistanceProblem& problem, const std::vector<
 }
 
 static nlohmann::json gpu_stats(const GpuDistanceStats& stats, const DistanceProblem& problem) {
-  return {{"path", "gpu"},
-          {"algorithm", "brick relaxation pruned to the K nearest bones per voxel"},
-          {"candidates", problem.candidates},
-          {"metric_groups", bones_by_metric(problem).size()},
-          {"bone_groups", stats.bone_groups},
-          {"bricks", stats.bricks},
-          {"passes", stats.passes},
-          {"brick_visits", stats.brick_visits},
-          {"voxel_updates", stats.voxel_updates},
-          {"max_active", stats.max_active},
-          {"device_ms", stats.device_ms},
-          {"wall_ms", stats.wall_ms}};
+  nlohmann::json out = gpu_solve_stats(stats, "brick relaxation pruned to the K nearest bones per voxel");
+  out["candidates"] = problem.candidates;
+  out["metric_groups"] = bones_by_metric(problem).size();
+  return out;
 }
 
 SolveOutput solve_nearest_gpu(VulkanContext& ctx, const DistanceProblem& problem, const std::vector<int32_t>& sample,
