@@ -41,6 +41,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the heat weights' sparse Cholesky (Debian libeigen3-dev)
 
 # tinygltf (Debian's libtinygltf-dev ships only the header) and its stb dependencies.
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
@@ -54,7 +55,7 @@ file(GLOB_RECURSE AIW_LIB_SOURCES CONFIGURE_DEPENDS
 add_library(aiw_lib STATIC ${AIW_LIB_SOURCES})
 target_include_directories(aiw_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(aiw_lib SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(aiw_lib PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(aiw_lib PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads Eigen3::Eigen)
 target_compile_definitions(aiw_lib PUBLIC GLM_FORCE_XYZW_ONLY AIW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # ---- Vulkan layer (src/vk), kernels' host code (src/gpu) and shaders (shaders/*.comp, *.vert, *.frag) -------

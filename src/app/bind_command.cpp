@@ -40,6 +40,15 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
                 "most joints per vertex (1-4 in JOINTS_0; 5-8 adds JOINTS_1)")
       ->default_val(cmd.options.weights.max_influences)
       ->check(CLI::Range(1, 8));
+  b->add_option("--weights", cmd.options.weights.method,
+                "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the "
+                "shape of Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without "
+                "anatomy, eq2 with it")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, WeightMethod>{
+              {"auto", WeightMethod::Auto}, {"heat", WeightMethod::Heat}, {"eq2", WeightMethod::Eq2}},
+          CLI::ignore_case))
+      ->default_str("auto");
   b->add_option("--prune", cmd.options.weights.prune, "drop weights below this share before keeping the largest")
       ->default_val(cmd.options.weights.prune)
       ->check(CLI::Range(0.0, 0.99));

@@ -80,13 +80,31 @@ std::vector<VertexWeights> weights_from_distances(const std::vector<double>& dis
   return out;
 }
 
-std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
-                                                    const std::vector<double>& offsets, int bones,
-                                                    const WeightOptions& options, const std::vector<double>& tail) {
+std::vector<double> distances_from_fixed_point(const std::vector<uint32_t>& distances,
+                                               const std::vector<double>& offsets, int bones) {
   std::vector<double> d(distances.size(), std::numeric_limits<double>::infinity());
   for (size_t i = 0; i < distances.size(); ++i)
     if (distances[i] != kUnreached) d[i] = double(distances[i]) / kDistanceUnits + offsets[i / size_t(bones)];
-  return weights_from_distances(d, bones, options, tail);
+  return d;
+}
+
+std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
+                                                    const std::vector<double>& offsets, int bones,
+                                                    const WeightOptions& options, const std::vector<double>& tail) {
+  return weights_from_distances(distances_from_fixed_point(distances, offsets, bones), bones, options, tail);
+}
+
+const char* weight_method_name(WeightMethod m) {
+  switch (m) {
+    case WeightMethod::Heat: return "heat";
+    case WeightMethod::Eq2: return "eq2";
+    default: return "auto";
+  }
+}
+
+WeightMethod resolve_weight_method(WeightMethod m, bool anatomy) {
+  if (m != WeightMethod::Auto) return m;
+  return anatomy ? WeightMethod::Eq2 : WeightMethod::Heat;
 }
 
 }  // namespace aiw

@@ -20,8 +20,16 @@ constexpr double kMinWeightDistance = 0.05;  // voxel widths: d below this count
 // Eq. 2 for one distance (voxel widths). Returns 0 for an infinite distance.
 double eq2_weight(double d, double alpha);
 
+// How distances become weights (`aiw bind --weights`): Eq. 2 per vertex (this file), or the heat diffusion over
+// the skin of cpu/heat_weights.hpp, which reads only each vertex's nearest bones and their distance.
+// Auto: heat without anatomy (GVB), Eq. 2 with it (AIW), as measured on the dev set (README, "Weights").
+enum class WeightMethod { Auto, Heat, Eq2 };
+const char* weight_method_name(WeightMethod method);  // "auto", "heat", "eq2"
+WeightMethod resolve_weight_method(WeightMethod method, bool anatomy);
+
 struct WeightOptions {
-  double alpha = 0.7;
+  WeightMethod method = WeightMethod::Auto;
+  double alpha = 0.7;      // Eq. 2 only, as prune
   int max_influences = 4;  // 1..8
   double prune = 0.1;      // relative threshold, 0 keeps everything (default chosen by measuring, README)
 };
@@ -55,9 +63,13 @@ void check_weight_options(const WeightOptions& options, int bones);
 std::vector<VertexWeights> weights_from_distances(const std::vector<double>& distances, int bones,
                                                   const WeightOptions& options, const std::vector<double>& tail = {});
 
-// The same from the distance stage's output: `distances` row-major vertices x bones in fixed-point units
-// (kUnreached where unreached), converted to voxel widths as d / kDistanceUnits + offsets[vertex] (the
-// vertex's distance from its sample voxel's centre). The CPU reference of weights_from_distances_gpu.
+// The distance stage's fixed-point rows (kUnreached where unreached) in voxel widths: d / kDistanceUnits +
+// offsets[vertex] (the vertex's distance from its sample voxel's centre), +inf where unreached.
+std::vector<double> distances_from_fixed_point(const std::vector<uint32_t>& distances,
+                                               const std::vector<double>& offsets, int bones);
+
+// weights_from_distances of the distance stage's output (distances_from_fixed_point). The CPU reference of
+// weights_from_distances_gpu.
 std::vector<VertexWeights> weights_from_fixed_point(const std::vector<uint32_t>& distances,
                                                     const std::vector<double>& offsets, int bones,
                                                     const WeightOptions& options, const std::vector<double>& tail = {});

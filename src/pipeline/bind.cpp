@@ -103,7 +103,9 @@ nlohmann::json bind_skin(const GltfDocument& doc, const SkinGroup& group, const 
 
 }  // namespace
 
-BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& opt, Progress& progress) {
+BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& options, Progress& progress) {
+  BindOptions opt = options;
+  opt.weights.method = resolve_weight_method(options.weights.method, anatomy != nullptr);
   if (opt.neighbors != 6 && opt.neighbors != 26) fail(ErrorKind::Usage, "--neighbors must be 6 or 26");
   if (opt.candidates < kCandidatesAuto || (opt.candidates > 0 && opt.candidates < opt.weights.max_influences))
     fail(ErrorKind::Usage, "--candidates " + std::to_string(opt.candidates) +

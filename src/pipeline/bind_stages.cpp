@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "cpu/heat_weights.hpp"
 #include "pipeline/candidate_tail.hpp"
 #include "pipeline/candidates_choice.hpp"
 #include "pipeline/chain_weights.hpp"
@@ -262,6 +263,20 @@ static std::vector<double> weights_left_out(const SkinGroup& group, const Welded
   return std::move(lo.tail);
 }
 
+// Eq. 2 on the backend, then the two rig rules that reshape its blends (chain-boundaries, end-blends).
+static void eq2_weights(const SkinGroup& group, const WeldedSkin& welded, const VertexSamples& samples,
+                        SkinDistances& distances, const SkinBones& skin_bones, const std::vector<double>& offsets,
+                        const WeightOptions& options, const RigRules& rules, Backend& backend, SkinWeights& out) {
+  const std::vector<double> tail = weights_left_out(group, welded, samples, distances, skin_bones, offsets, options);
+  out.weights =
+      backend.weights(distances.solved.sampled, offsets, tail, int(skin_bones.bones.size()), options, out.device_ms);
+  if (rules.chain_boundaries)
+    sharpen_between_chains(out.weights, hierarchy_links(group.skeleton, bone_joints(skin_bones)), rules.chain_power,
+                           options.prune);
+  if (rules.end_blends)
+    out.end_blended = blend_two_at_chain_ends(out.weights, group.skeleton, bone_joints(skin_bones), rules.end_power);
+}
+
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
                          const VertexSamples& samples, SkinDistances& distances, const SkinBones& skin_bones,
                          const WeightOptions& options, const RigRules& rules, Backend& backend) {
@@ -275,13 +290,12 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
       offsets[v] = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
     }
   SkinWeights out;
-  const std::vector<double> tail = weights_left_out(group, welded, samples, distances, skin_bones, offsets, options);
-  out.weights = backend.weights(distances.solved.sampled, offsets, tail, int(bones), options, out.device_ms);
-  if (rules.chain_boundaries)
-    sharpen_between_chains(out.weights, hierarchy_links(group.skeleton, bone_joints(skin_bones)), rules.chain_power,
-                           options.prune);
-  if (rules.end_blends)
-    out.end_blended = blend_two_at_chain_ends(out.weights, group.skeleton, bone_joints(skin_bones), rules.end_power);
+  if (options.method == WeightMethod::Heat) {  // on the CPU for both paths: one sparse factorisation
+    out.weights = heat_weights(welded.mesh, distances_from_fixed_point(distances.solved.sampled, offsets, int(bones)),
+                               int(bones), grid.width, options.max_influences, 0);
+  } else {
+    eq2_weights(group, welded, samples, distances, skin_bones, offsets, options, rules, backend, out);
+  }
   out.per_bone_vertices.assign(bones, 0);
   for (const auto& w : out.weights)
     for (int i = 0; i < w.count; ++i) ++out.per_bone_vertices[w.bone[i]];

@@ -134,15 +134,18 @@ SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& wel
                                    int neighbors, int candidates, int max_influences, Backend& backend,
                                    Progress& progress);
 
-// "weights": Eq. 2 per welded vertex, then (rule chain-boundaries, pipeline/chain_weights.hpp) the sharper
-// hand-over between bones far apart in the skeleton; and how many vertices each bone weights.
+// "weights": per welded vertex, the heat weights or Eq. 2 (then rule chain-boundaries, pipeline/chain_weights.hpp:
+// the sharper hand-over between bones far apart in the skeleton, and end-blends); how many vertices each bone
+// weights.
 struct SkinWeights {
   std::vector<VertexWeights> weights;     // per welded vertex
   std::vector<size_t> per_bone_vertices;  // per bone of the solve
   std::vector<size_t> end_blended;        // per bone: its vertices that rule end-blends changed (empty: rule off)
   double device_ms = 0;
 };
-// (With --candidates it adds what the prune searched to distances.solved.stats, "left_out".)
+// options.method (resolved, not Auto): Heat runs cpu/heat_weights.hpp on the CPU on either path; Eq2 runs
+// Eq. 2 on the backend, then the rules chain-boundaries and end-blends (with --candidates it adds what the
+// prune searched to distances.solved.stats, "left_out").
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,
                          const VertexSamples& samples, SkinDistances& distances, const SkinBones& bones,
                          const WeightOptions& options, const RigRules& rules, Backend& backend);

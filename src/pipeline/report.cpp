@@ -92,6 +92,7 @@ nlohmann::json bind_report(const std::vector<nlohmann::json>& skins, bool anatom
   report["options"] = {
       {"resolution", opt.resolution},
       {"neighbors", opt.neighbors},
+      {"weights", weight_method_name(opt.weights.method)},
       {"alpha", opt.weights.alpha},
       {"max_influences", opt.weights.max_influences},
       {"prune", opt.weights.prune},

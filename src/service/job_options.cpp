@@ -13,6 +13,7 @@ namespace aiw {
 namespace {
 
 const std::vector<std::string> kKeys = {"resolution",
+                                        "weights",
                                         "alpha",
                                         "max-influences",
                                         "prune",
@@ -144,6 +145,15 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
     if (o.bind.resolution > max_resolution)
       bad(key, std::to_string(o.bind.resolution) + " is above this server's limit of " +
                    std::to_string(max_resolution) + " (aiw serve --max-resolution)");
+  } else if (key == "weights") {
+    if (s == "auto")
+      o.bind.weights.method = WeightMethod::Auto;
+    else if (s == "heat")
+      o.bind.weights.method = WeightMethod::Heat;
+    else if (s == "eq2")
+      o.bind.weights.method = WeightMethod::Eq2;
+    else
+      bad(key, "must be auto, heat or eq2");
   } else if (key == "alpha") {
     o.bind.weights.alpha = real(key, s, 0.0, 1.0);
   } else if (key == "max-influences") {
@@ -188,6 +198,7 @@ std::string safe_label(const std::string& name, const std::string& fallback) {
 
 nlohmann::json JobOptions::to_json() const {
   return {{"resolution", bind.resolution},
+          {"weights", weight_method_name(bind.weights.method)},
           {"alpha", bind.weights.alpha},
           {"max-influences", bind.weights.max_influences},
           {"prune", bind.weights.prune},

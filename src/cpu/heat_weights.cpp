@@ -1,0 +1,121 @@
+#include "cpu/heat_weights.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "cpu/cotan_laplacian.hpp"
+
+namespace aiw {
+
+namespace {
+
+// Per vertex: H(v) and the bones that share p(v) (the nearest within the tie), from the distance rows.
+struct Nearest {
+  std::vector<double> h;                    // c(v) / d(v)^2, d in mesh units
+  std::vector<std::vector<uint32_t>> bone;  // the c(v) nearest bones
+};
+
+Nearest nearest_bones(const std::vector<double>& distances, size_t nv, size_t nb, double width,
+                      const HeatConstants& k) {
+  Nearest out;
+  out.h.assign(nv, 0.0);
+  out.bone.resize(nv);
+  std::vector<size_t> unreached;
+  for (size_t v = 0; v < nv; ++v) {
+    const double* row = &distances[v * nb];
+    const double best = *std::min_element(row, row + nb);
+    if (!std::isfinite(best)) {
+      unreached.push_back(v);
+      continue;
+    }
+    for (size_t b = 0; b < nb; ++b)
+      if (row[b] <= best * (1.0 + k.tie)) out.bone[v].push_back(uint32_t(b));
+    const double d = std::max(best, k.min_distance) * width;
+    out.h[v] = k.c * double(out.bone[v].size()) / (d * d);
+  }
+  if (!unreached.empty()) fail_unreached_vertices(unreached);
+  return out;
+}
+
+// (L + 4 A H): the symmetric form of Blender's row-scaled system L / (4 A) + H (its vertex areas are twice the
+// mixed Voronoi ones and it divides by 2 A). A vertex on no triangle gets the identity row (w = p there).
+Eigen::SparseMatrix<double> heat_matrix(const CotanLaplacian& lap, const Nearest& near) {
+  const size_t nv = lap.area.size();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(lap.entries.size() + nv);
+  for (const auto& e : lap.entries) t.emplace_back(int(e.row), int(e.col), e.value);
+  for (size_t v = 0; v < nv; ++v) t.emplace_back(int(v), int(v), lap.area[v] > 0 ? 4.0 * lap.area[v] * near.h[v] : 1.0);
+  Eigen::SparseMatrix<double> m{Eigen::Index(nv), Eigen::Index(nv)};
+  m.setFromTriplets(t.begin(), t.end());
+  return m;
+}
+
+// The kept weight of one solution value: clamped to 1, faded between fade and keep, 0 below.
+double kept(double s, const HeatConstants& k) {
+  if (s > k.keep) return std::min(s, 1.0);
+  if (s > k.fade) return (s - k.fade) * (k.keep / (k.keep - k.fade));
+  return 0.0;
+}
+
+VertexWeights top_influences(const std::vector<std::pair<float, uint16_t>>& kept_row, int max_influences) {
+  std::vector<std::pair<float, uint16_t>> r = kept_row;
+  std::sort(r.begin(), r.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  VertexWeights w;
+  w.count = std::min<int>(int(r.size()), max_influences);
+  double sum = 0;
+  for (int i = 0; i < w.count; ++i) sum += r[size_t(i)].first;
+  float others = 0;
+  for (int i = 0; i < w.count; ++i) {
+    w.bone[size_t(i)] = r[size_t(i)].second;
+    w.weight[size_t(i)] = float(r[size_t(i)].first / sum);
+    if (i > 0) others += w.weight[size_t(i)];
+  }
+  w.weight[0] = 1.0f - others;  // the float sum is 1 up to one rounding, as in weights_from_distances
+  return w;
+}
+
+}  // namespace
+
+std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances, int bones,
+                                        double voxel_width, int max_influences, int threads,
+                                        const HeatConstants& constants) {
+  const size_t nv = mesh.positions.size(), nb = size_t(bones);
+  const Nearest near = nearest_bones(distances, nv, nb, voxel_width, constants);
+  const CotanLaplacian lap = cotan_laplacian(mesh);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(heat_matrix(lap, near));
+  if (solver.info() != Eigen::Success)
+    throw Error(ErrorKind::Bind, "heat weights: the skin's heat system could not be factorised");
+  std::vector<float> solution(nv * nb, 0.0f);  // vertex-major
+  parallel_for(nb, threads, [&](size_t b) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(int(nv));
+    bool any = false;
+    for (size_t v = 0; v < nv; ++v)
+      if (std::find(near.bone[v].begin(), near.bone[v].end(), uint32_t(b)) != near.bone[v].end()) {
+        const double p = 1.0 / double(near.bone[v].size());
+        rhs[int(v)] = lap.area[v] > 0 ? 4.0 * lap.area[v] * near.h[v] * p : p;
+        any = true;
+      }
+    if (!any) return;
+    const Eigen::VectorXd x = solver.solve(rhs);
+    for (size_t v = 0; v < nv; ++v)
+      if (std::isfinite(distances[v * nb + b])) solution[v * nb + b] = float(kept(x[int(v)], constants));
+  });
+  std::vector<VertexWeights> out(nv);
+  std::vector<std::pair<float, uint16_t>> row;
+  for (size_t v = 0; v < nv; ++v) {
+    row.clear();
+    for (size_t b = 0; b < nb; ++b)
+      if (solution[v * nb + b] > 0) row.emplace_back(solution[v * nb + b], uint16_t(b));
+    if (row.empty())  // every solution faded out here: the nearest bones, as p
+      for (uint32_t b : near.bone[v]) row.emplace_back(1.0f, uint16_t(b));
+    out[v] = top_influences(row, max_influences);
+  }
+  return out;
+}
+
+}  // namespace aiw

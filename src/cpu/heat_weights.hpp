@@ -1,0 +1,38 @@
+// Skinning weights by heat diffusion over the skin surface (`aiw bind --weights heat`), after Baran & Popovic
+// 2007 ("bone heat", the method of Blender's automatic weights), with the bind's voxel distances in place of
+// the straight-line distance to the nearest *visible* bone:
+//
+//   (-Delta + H) w_b = H p_b                                                                  (heat equation)
+//
+// on the welded skin, per bone b. -Delta is the cotangent Laplacian with mixed Voronoi areas; for vertex v,
+// d(v) is its distance to its nearest bone (the distance stage's output: voxel paths through the body, with
+// AIW's muscle costs when there is anatomy), H(v) = c(v) / d(v)^2 with c(v) the number of bones within a
+// relative 1e-4 of d(v), and p_b(v) = 1 / c(v) if b is one of those bones, else 0. Each bone's solution is
+// clamped to [0, 1], faded out between 0.025 and 0.05 and dropped below; per vertex the `max_influences`
+// largest are kept (ties: lower bone index first) and normalised. docs/method.md, "Heat weights".
+#pragma once
+#include <vector>
+
+#include "core/mesh.hpp"
+#include "cpu/weights.hpp"
+
+namespace aiw {
+
+// Constants of the heat weights (Blender's bone heat values: they shape the artists' weights we score against).
+struct HeatConstants {
+  double c = 1.0;              // H's scale
+  double tie = 1e-4;           // relative distance within which two bones are both "nearest"
+  double keep = 0.05;          // a solution above this is kept as it is (clamped to 1)
+  double fade = 0.025;         // between fade and keep it fades to 0
+  double min_distance = 0.05;  // voxel widths: d below this counts as this (as Eq. 2's kMinWeightDistance)
+};
+
+// mesh: the welded skin (positions in the grid's units); distances: row-major vertices x bones in voxel widths,
+// +inf where the bone does not reach or may not weight the vertex (such a bone gets weight 0 there);
+// voxel_width converts them to the mesh's units. Deterministic for any `threads` (bones solved in parallel).
+// Throws aiw::Error(Bind) listing the first vertices no bone reaches, as weights_from_distances does.
+std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances, int bones,
+                                        double voxel_width, int max_influences, int threads,
+                                        const HeatConstants& constants = {});
+
+}  // namespace aiw
