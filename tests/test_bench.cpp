@@ -96,7 +96,9 @@ TEST_CASE("aiw_bench times every stage on both paths and writes matching JSON an
   // Every reached voxel was lowered from "far" at least once (sources are seeded, not lowered).
   CHECK((*g)["distance"]["voxel_updates"].get<long>() > (*cpu)["distance"]["voxels_settled"].get<long>() / 2);
   CHECK((*g)["distance"]["achieved_gbps"].get<double>() > 0);
-  for (const char* s : {"voxelize skin", "anatomic distance", "weights", "LBS"}) {
+  // The default weights (heat, no anatomy) run on the CPU on both paths: no device time for that stage.
+  CHECK((*g)["stages"]["weights"]["device_ms"].get<double>() == 0);
+  for (const char* s : {"voxelize skin", "anatomic distance", "LBS"}) {
     CHECK((*g)["stages"][s]["device_ms"].get<double>() > 0);
     CHECK((*g)["stages"][s]["device_ms"].get<double>() <= 1e3 * (*g)["stages"][s]["max_s"].get<double>() + 1e-6);
   }

@@ -61,6 +61,7 @@ TEST_CASE("report: every field of a CPU bind is in docs/report.md, GVB and AIW",
     CHECK(!skin.contains("device_ms"));  // CPU path
     CHECK(skin["distance"]["path"] == "cpu");
     CHECK(r.report["mode"] == (a ? "AIW" : "GVB"));
+    CHECK(r.report["options"]["weights"] == (a ? "eq2" : "heat"));  // --weights auto
   }
 }
 

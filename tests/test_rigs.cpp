@@ -254,7 +254,8 @@ TEST_CASE("rigs: a head as wide as it is long blends with the neck only, not the
   c.parts = {box_part({-1, 0, -1}, {1, 6.2f, 1}, 8, 0), box_part({-2.5f, 6.2f, -2.5f}, {2.5f, 9.5f, 2.5f}, 8, 0)};
   test::TempDir dir("aiw-rigs");
   const auto above_neck = [](const glm::vec3& p) { return p.y > 6.9; };
-  const GltfDocument doc = bind_character(c, dir, "--report " + test::shell_quote((dir / "report.json").string()));
+  const GltfDocument doc =
+      bind_character(c, dir, "--weights eq2 --report " + test::shell_quote((dir / "report.json").string()));
   const auto top = dominant_counts(doc, 1, above_neck);
   CHECK(top == std::map<std::string, int>{{"Head", top.empty() ? -1 : top.begin()->second}});
   CHECK(influenced_by(doc, 1, "Chest", above_neck) == 0);
@@ -267,7 +268,7 @@ TEST_CASE("rigs: a head as wide as it is long blends with the neck only, not the
   CHECK(changed["Head"] > 0);
   CHECK(changed["Chest"] == 0);
   test::TempDir off_dir("aiw-rigs");
-  const GltfDocument off = bind_character(c, off_dir, "--disable-rules end-blends");
+  const GltfDocument off = bind_character(c, off_dir, "--weights eq2 --disable-rules end-blends");
   CHECK(dominant_counts(off, 1, above_neck) == top);
   CHECK(influenced_by(off, 1, "Chest", above_neck) > 0);  // the rule is what removes the chest from the head
 }

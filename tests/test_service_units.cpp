@@ -90,6 +90,12 @@ TEST_CASE("service: job options take aiw bind's names, defaults and limits, and 
   CHECK(rules.bind.joints.rules.end_power == 2.5);
   CHECK(job_options_from_json(rules.to_json(), 1024).to_json() == rules.to_json());
   CHECK_THROWS(parse({{"disable-rules", "tips"}}));
+  // aiw bind --weights
+  CHECK(d.bind.weights.method == WeightMethod::Auto);
+  const JobOptions eq2 = parse({{"weights", "eq2"}});
+  CHECK(eq2.bind.weights.method == WeightMethod::Eq2);
+  CHECK(job_options_from_json(eq2.to_json(), 1024).bind.weights.method == WeightMethod::Eq2);
+  CHECK(usage_error({{"weights", "blender"}}).find("auto, heat or eq2") != std::string::npos);
 
   const nlohmann::json j = {{"resolution", 48}, {"exclude-joints", {"x", "y"}}, {"prune", 0}};
   const JobOptions fromj = parse({}, &j);

@@ -13,6 +13,28 @@
 
 namespace aiw {
 
+// The options of stage 3 (how distances become weights).
+static void add_weight_options(CLI::App* b, WeightOptions& w) {
+  b->add_option("--alpha", w.alpha, "bind smoothness alpha of Eq. 2, in [0, 1]")
+      ->default_val(w.alpha)
+      ->check(CLI::Range(0.0, 1.0));
+  b->add_option("--max-influences", w.max_influences, "most joints per vertex (1-4 in JOINTS_0; 5-8 adds JOINTS_1)")
+      ->default_val(w.max_influences)
+      ->check(CLI::Range(1, 8));
+  b->add_option("--weights", w.method,
+                "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the "
+                "shape of Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without "
+                "anatomy, eq2 with it")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, WeightMethod>{
+              {"auto", WeightMethod::Auto}, {"heat", WeightMethod::Heat}, {"eq2", WeightMethod::Eq2}},
+          CLI::ignore_case))
+      ->default_str("auto");
+  b->add_option("--prune", w.prune, "with --weights eq2: drop weights below this share before keeping the largest")
+      ->default_val(w.prune)
+      ->check(CLI::Range(0.0, 0.99));
+}
+
 void add_bind_command(CLI::App& app, BindCommand& cmd) {
   CLI::App* b = app.add_subcommand("bind", "compute skinning weights for a rigged glTF (.glb/.gltf)");
   b->add_option("input", cmd.input, "the rigged character (.glb or .gltf)")->required()->check(CLI::ExistingFile);
@@ -33,25 +55,7 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
   b->add_option("--resolution", cmd.options.resolution, "voxels along the longest axis of the skin")
       ->default_val(256)
       ->check(CLI::Range(8, 2048));
-  b->add_option("--alpha", cmd.options.weights.alpha, "bind smoothness alpha of Eq. 2, in [0, 1]")
-      ->default_val(cmd.options.weights.alpha)
-      ->check(CLI::Range(0.0, 1.0));
-  b->add_option("--max-influences", cmd.options.weights.max_influences,
-                "most joints per vertex (1-4 in JOINTS_0; 5-8 adds JOINTS_1)")
-      ->default_val(cmd.options.weights.max_influences)
-      ->check(CLI::Range(1, 8));
-  b->add_option("--weights", cmd.options.weights.method,
-                "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the "
-                "shape of Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without "
-                "anatomy, eq2 with it")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, WeightMethod>{
-              {"auto", WeightMethod::Auto}, {"heat", WeightMethod::Heat}, {"eq2", WeightMethod::Eq2}},
-          CLI::ignore_case))
-      ->default_str("auto");
-  b->add_option("--prune", cmd.options.weights.prune, "drop weights below this share before keeping the largest")
-      ->default_val(cmd.options.weights.prune)
-      ->check(CLI::Range(0.0, 0.99));
+  add_weight_options(b, cmd.options.weights);
   b->add_option("--candidates", cmd.options.candidates,
                 "solve only the K nearest bones of each voxel (exact, both paths); 0: every bone; auto: 8 from 56 "
                 "bones, else every bone. At least --max-influences")
