@@ -3,7 +3,8 @@
 // an unknown key, a value that does not parse or lies out of range is an aiw::Error(Usage) naming it
 // (HTTP 400). Resources (threads, device) are the server's, not the client's.
 //
-//   resolution (8..2048, and at most the server's --max-resolution; 256)  alpha (0..1; 0.7)
+//   resolution (8..2048, and at most the server's --max-resolution; 256)  weights (auto | heat | eq2; auto)
+//   alpha (0..1; 0.7)  disable-rules, chain-sharpness, end-sharpness (as aiw bind's)
 //   max-influences (1..8; 4)  prune (0..0.99; 0.1)  neighbors (6 | 26; 26)
 //   include-joints, exclude-joints (comma-separated globs, or a JSON array)  verify (false)
 //   preview (auto | true | false; auto: when the worker has a Vulkan device)  name (the upload's file name)
