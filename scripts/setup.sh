@@ -9,7 +9,7 @@ $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake ninja-build pkg-config git ca-certificates \
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools spirv-tools \
-  libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev catch2 libcli11-dev \
+  libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev catch2 libcli11-dev libeigen3-dev \
   libmeshoptimizer-dev python3 \
   libcpp-httplib-dev libhiredis-dev redis-server \
   chromium \
