@@ -96,6 +96,9 @@ TEST_CASE("service: job options take aiw bind's names, defaults and limits, and 
   CHECK(eq2.bind.weights.method == WeightMethod::Eq2);
   CHECK(job_options_from_json(eq2.to_json(), 1024).bind.weights.method == WeightMethod::Eq2);
   CHECK(usage_error({{"weights", "blender"}}).find("auto, heat or eq2") != std::string::npos);
+  CHECK(d.bind.weights.facing == cli.weights.facing);
+  CHECK(parse({{"facing", "0"}}).bind.weights.facing == 0.0);
+  CHECK_THROWS(parse({{"facing", "-1"}}));
 
   const nlohmann::json j = {{"resolution", 48}, {"exclude-joints", {"x", "y"}}, {"prune", 0}};
   const JobOptions fromj = parse({}, &j);

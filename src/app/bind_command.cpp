@@ -30,6 +30,11 @@ static void add_weight_options(CLI::App* b, WeightOptions& w) {
               {"auto", WeightMethod::Auto}, {"heat", WeightMethod::Heat}, {"eq2", WeightMethod::Eq2}},
           CLI::ignore_case))
       ->default_str("auto");
+  b->add_option("--facing", w.facing,
+                "with --weights heat: how much a vertex takes the bone it faces away from rather than the nearer one "
+                "across a crease (an ankle, an armpit): its distance x 2 / (cos + 1 + F); larger is milder, 0 off")
+      ->default_val(w.facing)
+      ->check(CLI::Range(0.0, 100.0));
   b->add_option("--prune", w.prune, "with --weights eq2: drop weights below this share before keeping the largest")
       ->default_val(w.prune)
       ->check(CLI::Range(0.0, 0.99));

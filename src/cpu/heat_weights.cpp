@@ -19,22 +19,27 @@ struct Nearest {
   std::vector<std::vector<uint32_t>> bone;  // the c(v) nearest bones
 };
 
-Nearest nearest_bones(const std::vector<double>& distances, size_t nv, size_t nb, double width,
-                      const HeatConstants& k) {
+Nearest nearest_bones(const std::vector<double>& distances, const std::vector<double>& selection, size_t nv, size_t nb,
+                      double width, const HeatConstants& k) {
   Nearest out;
   out.h.assign(nv, 0.0);
   out.bone.resize(nv);
   std::vector<size_t> unreached;
+  const std::vector<double>& choice = selection.empty() ? distances : selection;
   for (size_t v = 0; v < nv; ++v) {
-    const double* row = &distances[v * nb];
+    const double* row = &choice[v * nb];
     const double best = *std::min_element(row, row + nb);
     if (!std::isfinite(best)) {
       unreached.push_back(v);
       continue;
     }
+    double d = std::numeric_limits<double>::infinity();  // the distance through the body of the chosen bones
     for (size_t b = 0; b < nb; ++b)
-      if (row[b] <= best * (1.0 + k.tie)) out.bone[v].push_back(uint32_t(b));
-    const double d = std::max(best, k.min_distance) * width;
+      if (row[b] <= best * (1.0 + k.tie)) {
+        out.bone[v].push_back(uint32_t(b));
+        d = std::min(d, distances[v * nb + b]);
+      }
+    d = std::max(d, k.min_distance) * width;
     out.h[v] = k.c * double(out.bone[v].size()) / (d * d);
   }
   if (!unreached.empty()) fail_unreached_vertices(unreached);
@@ -81,11 +86,11 @@ VertexWeights top_influences(const std::vector<std::pair<float, uint16_t>>& kept
 
 }  // namespace
 
-std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances, int bones,
-                                        double voxel_width, int max_influences, int threads,
-                                        const HeatConstants& constants) {
+std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances,
+                                        const std::vector<double>& selection, int bones, double voxel_width,
+                                        int max_influences, int threads, const HeatConstants& constants) {
   const size_t nv = mesh.positions.size(), nb = size_t(bones);
-  const Nearest near = nearest_bones(distances, nv, nb, voxel_width, constants);
+  const Nearest near = nearest_bones(distances, selection, nv, nb, voxel_width, constants);
   const CotanLaplacian lap = cotan_laplacian(mesh);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(heat_matrix(lap, near));
   if (solver.info() != Eigen::Success)

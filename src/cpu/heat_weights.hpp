@@ -4,12 +4,13 @@
 //
 //   (-Delta + H) w_b = H p_b                                                                  (heat equation)
 //
-// on the welded skin, per bone b. -Delta is the cotangent Laplacian with mixed Voronoi areas; for vertex v,
-// d(v) is its distance to its nearest bone (the distance stage's output: voxel paths through the body, with
-// AIW's muscle costs when there is anatomy), H(v) = c(v) / d(v)^2 with c(v) the number of bones within a
-// relative 1e-4 of d(v), and p_b(v) = 1 / c(v) if b is one of those bones, else 0. Each bone's solution is
-// clamped to [0, 1], faded out between 0.025 and 0.05 and dropped below; per vertex the `max_influences`
-// largest are kept (ties: lower bone index first) and normalised. docs/method.md, "Heat weights".
+// on the welded skin, per bone b. -Delta is the cotangent Laplacian with mixed Voronoi areas. For vertex v the
+// nearest bones are chosen by `selection` (the bone it faces away from, cpu/facing.hpp), d(v) is their distance
+// (the distance stage's output: voxel paths through the body, with AIW's muscle costs when there is anatomy),
+// H(v) = c(v) / d(v)^2 with c(v) the number of bones tied for nearest (within a relative 1e-4), and
+// p_b(v) = 1 / c(v) if b is one of them, else 0. Each bone's solution is clamped to [0, 1], faded out between
+// 0.025 and 0.05 and dropped below; per vertex the `max_influences` largest are kept (ties: lower bone index
+// first) and normalised. docs/method.md, "heat weights".
 #pragma once
 #include <vector>
 
@@ -29,10 +30,12 @@ struct HeatConstants {
 
 // mesh: the welded skin (positions in the grid's units); distances: row-major vertices x bones in voxel widths,
 // +inf where the bone does not reach or may not weight the vertex (such a bone gets weight 0 there);
-// voxel_width converts them to the mesh's units. Deterministic for any `threads` (bones solved in parallel).
-// Throws aiw::Error(Bind) listing the first vertices no bone reaches, as weights_from_distances does.
-std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances, int bones,
-                                        double voxel_width, int max_influences, int threads,
-                                        const HeatConstants& constants = {});
+// selection: the same shape, what the nearest bones are chosen by (cpu/facing.hpp; empty: the distances), H
+// taking the chosen bones' distance; voxel_width converts distances to the mesh's units. Deterministic for any
+// `threads` (bones solved in parallel). Throws aiw::Error(Bind) listing the first vertices no bone reaches, as
+// weights_from_distances does.
+std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances,
+                                        const std::vector<double>& selection, int bones, double voxel_width,
+                                        int max_influences, int threads, const HeatConstants& constants = {});
 
 }  // namespace aiw

@@ -53,6 +53,7 @@ void check_weight_options(const WeightOptions& o, int bones) {
     fail(ErrorKind::Usage, "max influences must be 1..8, not " + std::to_string(o.max_influences));
   if (!(o.alpha >= 0 && o.alpha <= 1)) fail(ErrorKind::Usage, "alpha must be in [0, 1]");
   if (!(o.prune >= 0 && o.prune < 1)) fail(ErrorKind::Usage, "prune must be in [0, 1)");
+  if (!(o.facing >= 0 && o.facing <= 100)) fail(ErrorKind::Usage, "facing must be in [0, 100]");
   if (bones <= 0) fail(ErrorKind::Bind, "no bone can carry weight");
 }
 

@@ -30,6 +30,7 @@ WeightMethod resolve_weight_method(WeightMethod method, bool anatomy);
 struct WeightOptions {
   WeightMethod method = WeightMethod::Auto;
   double alpha = 0.7;      // Eq. 2 only, as prune
+  double facing = 1.0;     // heat only: how much a vertex prefers the bone it faces away from (cpu/facing.hpp); 0 off
   int max_influences = 4;  // 1..8
   double prune = 0.1;      // relative threshold, 0 keeps everything (default chosen by measuring, README)
 };

@@ -107,6 +107,7 @@ BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptio
   BindOptions opt = options;
   opt.weights.method = resolve_weight_method(options.weights.method, anatomy != nullptr);
   if (opt.neighbors != 6 && opt.neighbors != 26) fail(ErrorKind::Usage, "--neighbors must be 6 or 26");
+  check_weight_options(opt.weights, 1);
   if (opt.candidates < kCandidatesAuto || (opt.candidates > 0 && opt.candidates < opt.weights.max_influences))
     fail(ErrorKind::Usage, "--candidates " + std::to_string(opt.candidates) +
                                " must be auto, 0 (every bone) or at least --max-influences (" +

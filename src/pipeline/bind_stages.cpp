@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "cpu/facing.hpp"
 #include "cpu/heat_weights.hpp"
 #include "pipeline/candidate_tail.hpp"
 #include "pipeline/candidates_choice.hpp"
@@ -263,6 +264,17 @@ static std::vector<double> weights_left_out(const SkinGroup& group, const Welded
   return std::move(lo.tail);
 }
 
+// Per bone, the centres of its source voxels (the facing rule's directions, cpu/facing.hpp).
+static std::vector<std::vector<glm::dvec3>> bone_points(const SkinBones& bones, const VoxelGraph& vg,
+                                                        const GridSpec& grid) {
+  std::vector<std::vector<glm::dvec3>> out;
+  for (const SolveBone& b : bones.bones) {
+    out.emplace_back();
+    for (uint32_t s : b.sources) out.back().push_back(grid.center(grid.coord(vg.graph.voxel_of_compact[s])));
+  }
+  return out;
+}
+
 // Eq. 2 on the backend, then the two rig rules that reshape its blends (chain-boundaries, end-blends).
 static void eq2_weights(const SkinGroup& group, const WeldedSkin& welded, const VertexSamples& samples,
                         SkinDistances& distances, const SkinBones& skin_bones, const std::vector<double>& offsets,
@@ -291,8 +303,12 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
     }
   SkinWeights out;
   if (options.method == WeightMethod::Heat) {  // on the CPU for both paths: one sparse factorisation
-    out.weights = heat_weights(welded.mesh, distances_from_fixed_point(distances.solved.sampled, offsets, int(bones)),
-                               int(bones), grid.width, options.max_influences, 0);
+    const std::vector<double> d = distances_from_fixed_point(distances.solved.sampled, offsets, int(bones));
+    const std::vector<double> facing =
+        options.facing > 0
+            ? facing_distances(welded.mesh, d, int(bones), bone_points(skin_bones, vg, grid), options.facing)
+            : std::vector<double>{};
+    out.weights = heat_weights(welded.mesh, d, facing, int(bones), grid.width, options.max_influences, 0);
   } else {
     eq2_weights(group, welded, samples, distances, skin_bones, offsets, options, rules, backend, out);
   }

@@ -93,6 +93,7 @@ nlohmann::json bind_report(const std::vector<nlohmann::json>& skins, bool anatom
       {"resolution", opt.resolution},
       {"neighbors", opt.neighbors},
       {"weights", weight_method_name(opt.weights.method)},
+      {"facing", opt.weights.facing},
       {"alpha", opt.weights.alpha},
       {"max_influences", opt.weights.max_influences},
       {"prune", opt.weights.prune},

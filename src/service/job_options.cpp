@@ -14,6 +14,7 @@ namespace {
 
 const std::vector<std::string> kKeys = {"resolution",
                                         "weights",
+                                        "facing",
                                         "alpha",
                                         "max-influences",
                                         "prune",
@@ -154,6 +155,8 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
       o.bind.weights.method = WeightMethod::Eq2;
     else
       bad(key, "must be auto, heat or eq2");
+  } else if (key == "facing") {
+    o.bind.weights.facing = real(key, s, 0.0, 100.0);
   } else if (key == "alpha") {
     o.bind.weights.alpha = real(key, s, 0.0, 1.0);
   } else if (key == "max-influences") {
@@ -199,6 +202,7 @@ std::string safe_label(const std::string& name, const std::string& fallback) {
 nlohmann::json JobOptions::to_json() const {
   return {{"resolution", bind.resolution},
           {"weights", weight_method_name(bind.weights.method)},
+          {"facing", bind.weights.facing},
           {"alpha", bind.weights.alpha},
           {"max-influences", bind.weights.max_influences},
           {"prune", bind.weights.prune},
