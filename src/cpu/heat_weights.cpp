@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -93,9 +94,9 @@ std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<d
   const Nearest near = nearest_bones(distances, selection, nv, nb, voxel_width, constants);
   const CotanLaplacian lap = cotan_laplacian(mesh);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(heat_matrix(lap, near));
-  if (solver.info() != Eigen::Success)
-    throw Error(ErrorKind::Bind, "heat weights: the skin's heat system could not be factorised");
+  if (solver.info() != Eigen::Success) return {};
   std::vector<float> solution(nv * nb, 0.0f);  // vertex-major
+  std::atomic<bool> finite{true};
   parallel_for(nb, threads, [&](size_t b) {
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(int(nv));
     bool any = false;
@@ -107,9 +108,11 @@ std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<d
       }
     if (!any) return;
     const Eigen::VectorXd x = solver.solve(rhs);
+    if (!x.allFinite()) finite = false;
     for (size_t v = 0; v < nv; ++v)
       if (std::isfinite(distances[v * nb + b])) solution[v * nb + b] = float(kept(x[int(v)], constants));
   });
+  if (!finite) return {};
   std::vector<VertexWeights> out(nv);
   std::vector<std::pair<float, uint16_t>> row;
   for (size_t v = 0; v < nv; ++v) {

@@ -33,7 +33,8 @@ struct HeatConstants {
 // selection: the same shape, what the nearest bones are chosen by (cpu/facing.hpp; empty: the distances), H
 // taking the chosen bones' distance; voxel_width converts distances to the mesh's units. Deterministic for any
 // `threads` (bones solved in parallel). Throws aiw::Error(Bind) listing the first vertices no bone reaches, as
-// weights_from_distances does.
+// weights_from_distances does. Returns an empty vector when the system cannot be solved (the factorisation
+// meets a zero pivot, or a solution is not finite: a degenerate skin); the bind then falls back to Eq. 2.
 std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances,
                                         const std::vector<double>& selection, int bones, double voxel_width,
                                         int max_influences, int threads, const HeatConstants& constants = {});

@@ -81,6 +81,7 @@ void bind_weights(const GltfDocument& doc, const SkinGroup& group, const Anatomy
   s.weights =
       skin_weights(group, s.welded, s.graph, s.samples, s.distances, s.bones, opt.weights, opt.joints.rules, backend);
   progress.end();
+  if (!s.weights.fallback.empty()) s.warnings.push_back(label + ": " + s.weights.fallback);
 }
 
 // One group of skins over one skeleton: its stages, its influences into `influences`, its part of the report.

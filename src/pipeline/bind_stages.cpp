@@ -309,9 +309,13 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
             ? facing_distances(welded.mesh, d, int(bones), bone_points(skin_bones, vg, grid), options.facing)
             : std::vector<double>{};
     out.weights = heat_weights(welded.mesh, d, facing, int(bones), grid.width, options.max_influences, 0);
-  } else {
-    eq2_weights(group, welded, samples, distances, skin_bones, offsets, options, rules, backend, out);
+    if (out.weights.empty())
+      out.fallback =
+          "the heat weights' system could not be solved on this skin (degenerate triangles?); its "
+          "weights are Eq. 2's (as --weights eq2)";
   }
+  if (options.method != WeightMethod::Heat || out.weights.empty())
+    eq2_weights(group, welded, samples, distances, skin_bones, offsets, options, rules, backend, out);
   out.per_bone_vertices.assign(bones, 0);
   for (const auto& w : out.weights)
     for (int i = 0; i < w.count; ++i) ++out.per_bone_vertices[w.bone[i]];

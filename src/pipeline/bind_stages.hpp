@@ -141,6 +141,7 @@ struct SkinWeights {
   std::vector<VertexWeights> weights;     // per welded vertex
   std::vector<size_t> per_bone_vertices;  // per bone of the solve
   std::vector<size_t> end_blended;        // per bone: its vertices that rule end-blends changed (empty: rule off)
+  std::string fallback;                   // why the heat weights gave way to Eq. 2 (empty: they did not)
   double device_ms = 0;
 };
 // options.method (resolved, not Auto): Heat runs cpu/heat_weights.hpp on the CPU on either path; Eq2 runs
