@@ -161,6 +161,12 @@ TEST_CASE("cli: bad input exits non-zero with a clear message and writes nothing
         run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + (dir / "out.obj").string());
     CHECK(r.exit_code == 2);
   }
+  SECTION("an unknown weight function is a usage error naming the choices") {
+    const aiw::test::CommandResult r =
+        run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --weights blender");
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("auto,heat,eq2") != std::string::npos);
+  }
   SECTION("joints that exclude every bone make the bind fail") {
     const aiw::test::CommandResult r =
         run("bind " + model("khronos-SimpleSkin/SimpleSkin.gltf") + " -o " + out + " --exclude-joints '*'");

@@ -21,14 +21,15 @@ static void add_weight_options(CLI::App* b, WeightOptions& w) {
   b->add_option("--max-influences", w.max_influences, "most joints per vertex (1-4 in JOINTS_0; 5-8 adds JOINTS_1)")
       ->default_val(w.max_influences)
       ->check(CLI::Range(1, 8));
-  b->add_option("--weights", w.method,
-                "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the "
-                "shape of Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without "
-                "anatomy, eq2 with it")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, WeightMethod>{
-              {"auto", WeightMethod::Auto}, {"heat", WeightMethod::Heat}, {"eq2", WeightMethod::Eq2}},
-          CLI::ignore_case))
+  b->add_option_function<std::string>(
+       "--weights",
+       [&w](const std::string& v) {
+         w.method = v == "heat" ? WeightMethod::Heat : v == "eq2" ? WeightMethod::Eq2 : WeightMethod::Auto;
+       },
+       "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the shape of "
+       "Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without anatomy, eq2 with it")
+      ->check(CLI::IsMember({"auto", "heat", "eq2"}))
+      ->type_name("auto|heat|eq2")
       ->default_str("auto");
   b->add_option("--facing", w.facing,
                 "with --weights heat: how much a vertex takes the bone it faces away from rather than the nearer one "
