@@ -282,9 +282,13 @@ async function checkToken(browser, work) {
     await page.click('#token-form button[type="submit"]');
     await page.fill('#opt-resolution', '16');
     await page.setInputFiles('#model-file', MODEL);
+    await page.click('details.more summary');  // More options
+    await page.selectOption('#opt-weights', 'eq2');
     await page.click('#start');
     let s = await waitFor(page, 'the bind on the token server', (x) => loaded(x) || x.error, 60000);
     check('token server: with the token the bind runs and shows', loaded(s), s.error ? s.error.message : '');
+    check('the weights choice (More options) reaches the job: eq2', loaded(s) && s.job.options.weights === 'eq2',
+      loaded(s) ? JSON.stringify(s.job.options) : '');
     await page.reload();
     await page.waitForFunction(() => window.aiwPage);
     s = await waitFor(page, 'the job after a reload', (x) => loaded(x) || x.error, 30000);

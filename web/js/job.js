@@ -60,7 +60,7 @@ export function showStatus(s) {
   bar.value = s.status === 'done' ? 1 : s.status === 'running' ? Number(s.fraction) || 0 : 0;
   if (s.status === 'running' && !(s.fraction > 0)) bar.removeAttribute('value');
   const opts = s.options || {};
-  const shownOpts = ['resolution', 'max-influences', 'alpha', 'prune', 'neighbors'].filter((k) => k in opts).map((k) => `${k} ${opts[k]}`);
+  const shownOpts = ['resolution', 'weights', 'max-influences', 'alpha', 'prune', 'neighbors'].filter((k) => k in opts).map((k) => `${k} ${opts[k]}`);
   if (s.anatomy) shownOpts.push('anatomy: manifest');
   else if (opts.anatomy === 'auto') shownOpts.push('anatomy: auto (fitted)');
   $('job-options').textContent = shownOpts.join(' · ');

@@ -57,6 +57,8 @@ export async function readForm() {
       throw new Error(`${o.cli}: ${raw || '(empty)'} is not ${o.integer ? 'a whole number' : 'a number'} in [${o.min}, ${o.max}]`);
     options[o.name] = v;
   }
+  const weights = $('opt-weights').value;  // aiw bind --weights; auto is the server's default
+  if (weights !== 'auto') options.weights = weights;
   const mode = document.querySelector('input[name="anatomy"]:checked').value;
   let anatomy = null;
   if (mode === 'auto') options.anatomy = 'auto';
