@@ -22,10 +22,7 @@ static void add_weight_options(CLI::App* b, WeightOptions& w) {
       ->default_val(w.max_influences)
       ->check(CLI::Range(1, 8));
   b->add_option_function<std::string>(
-       "--weights",
-       [&w](const std::string& v) {
-         w.method = v == "heat" ? WeightMethod::Heat : v == "eq2" ? WeightMethod::Eq2 : WeightMethod::Auto;
-       },
+       "--weights", [&w](const std::string& v) { parse_weight_method(v, w.method); },
        "how distances become weights: heat (diffusion over the skin from each vertex's nearest bones, the shape of "
        "Blender's automatic weights), eq2 (the paper's Eq. 2 per vertex), or auto: heat without anatomy, eq2 with it")
       ->check(CLI::IsMember({"auto", "heat", "eq2"}))

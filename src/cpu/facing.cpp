@@ -4,21 +4,19 @@
 #include <cmath>
 #include <limits>
 
+#include "cpu/lbs.hpp"
+
 namespace aiw {
 
 std::vector<glm::dvec3> outward_vertex_normals(const TriMesh& mesh) {
-  std::vector<glm::dvec3> n(mesh.positions.size(), glm::dvec3(0.0));
   double volume6 = 0;  // six times the signed volume
-  for (const glm::uvec3& t : mesh.triangles) {
-    const glm::dvec3 a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
-    const glm::dvec3 face = glm::cross(b - a, c - a);  // twice the area, along the face normal
-    for (int k = 0; k < 3; ++k) n[t[k]] += face;
-    volume6 += glm::dot(a, glm::cross(b, c));
-  }
+  for (const glm::uvec3& t : mesh.triangles)
+    volume6 += glm::dot(glm::dvec3(mesh.positions[t[0]]),
+                        glm::cross(glm::dvec3(mesh.positions[t[1]]), glm::dvec3(mesh.positions[t[2]])));
   const double sign = volume6 < 0 ? -1.0 : 1.0;
-  for (glm::dvec3& x : n)
-    if (glm::length(x) > 0) x = sign * glm::normalize(x);
-  return n;
+  std::vector<glm::dvec3> out;
+  for (const glm::vec3& n : vertex_normals(mesh.positions, mesh.triangles)) out.push_back(sign * glm::dvec3(n));
+  return out;
 }
 
 std::vector<double> facing_distances(const TriMesh& mesh, const std::vector<double>& distances, int bones,

@@ -67,22 +67,12 @@ double kept(double s, const HeatConstants& k) {
   return 0.0;
 }
 
-VertexWeights top_influences(const std::vector<std::pair<float, uint16_t>>& kept_row, int max_influences) {
-  std::vector<std::pair<float, uint16_t>> r = kept_row;
+// The `max_influences` largest of a vertex's kept (weight, bone) values (ties: lower bone first), normalised.
+VertexWeights top_influences(std::vector<std::pair<float, uint16_t>>& r, int max_influences) {
   std::sort(r.begin(), r.end(),
             [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
-  VertexWeights w;
-  w.count = std::min<int>(int(r.size()), max_influences);
-  double sum = 0;
-  for (int i = 0; i < w.count; ++i) sum += r[size_t(i)].first;
-  float others = 0;
-  for (int i = 0; i < w.count; ++i) {
-    w.bone[size_t(i)] = r[size_t(i)].second;
-    w.weight[size_t(i)] = float(r[size_t(i)].first / sum);
-    if (i > 0) others += w.weight[size_t(i)];
-  }
-  w.weight[0] = 1.0f - others;  // the float sum is 1 up to one rounding, as in weights_from_distances
-  return w;
+  return normalised_top(std::min<int>(int(r.size()), max_influences),
+                        [&](int k) { return std::pair<uint16_t, double>(r[size_t(k)].second, r[size_t(k)].first); });
 }
 
 }  // namespace
@@ -97,16 +87,16 @@ std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<d
   if (solver.info() != Eigen::Success) return {};
   std::vector<float> solution(nv * nb, 0.0f);  // vertex-major
   std::atomic<bool> finite{true};
+  std::vector<std::vector<uint32_t>> warmed(nb);  // per bone: the vertices it is a nearest bone of
+  for (size_t v = 0; v < nv; ++v)
+    for (uint32_t b : near.bone[v]) warmed[b].push_back(uint32_t(v));
   parallel_for(nb, threads, [&](size_t b) {
+    if (warmed[b].empty()) return;
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(int(nv));
-    bool any = false;
-    for (size_t v = 0; v < nv; ++v)
-      if (std::find(near.bone[v].begin(), near.bone[v].end(), uint32_t(b)) != near.bone[v].end()) {
-        const double p = 1.0 / double(near.bone[v].size());
-        rhs[int(v)] = lap.area[v] > 0 ? 4.0 * lap.area[v] * near.h[v] * p : p;
-        any = true;
-      }
-    if (!any) return;
+    for (uint32_t v : warmed[b]) {
+      const double p = 1.0 / double(near.bone[v].size());
+      rhs[int(v)] = lap.area[v] > 0 ? 4.0 * lap.area[v] * near.h[v] * p : p;
+    }
     const Eigen::VectorXd x = solver.solve(rhs);
     if (!x.allFinite()) finite = false;
     for (size_t v = 0; v < nv; ++v)

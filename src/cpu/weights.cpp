@@ -34,18 +34,7 @@ static VertexWeights select_top(const double* row, int bones, const WeightOption
     if (w[b] > 0) order.push_back(b);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return w[a] != w[b] ? w[a] > w[b] : a < b; });
   const int keep = pruned_count(int(order.size()), sum, o, [&](int r) { return w[order[size_t(r)]]; });
-  double kept = 0;
-  for (int k = 0; k < keep; ++k) kept += w[order[k]];
-  out.count = keep;
-  float others = 0;
-  for (int k = keep - 1; k >= 1; --k) {
-    out.bone[k] = uint16_t(order[k]);
-    out.weight[k] = float(w[order[k]] / kept);
-    others += out.weight[k];
-  }
-  out.bone[0] = uint16_t(order[0]);
-  out.weight[0] = 1.0f - others;  // the float sum is 1 up to one rounding
-  return out;
+  return normalised_top(keep, [&](int k) { return std::pair<uint16_t, double>(uint16_t(order[k]), w[order[k]]); });
 }
 
 void check_weight_options(const WeightOptions& o, int bones) {
@@ -101,6 +90,15 @@ const char* weight_method_name(WeightMethod m) {
     case WeightMethod::Eq2: return "eq2";
     default: return "auto";
   }
+}
+
+bool parse_weight_method(const std::string& name, WeightMethod& method) {
+  for (WeightMethod m : {WeightMethod::Auto, WeightMethod::Heat, WeightMethod::Eq2})
+    if (name == weight_method_name(m)) {
+      method = m;
+      return true;
+    }
+  return false;
 }
 
 WeightMethod resolve_weight_method(WeightMethod m, bool anatomy) {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/shared_constants.h"
@@ -26,6 +27,8 @@ double eq2_weight(double d, double alpha);
 enum class WeightMethod { Auto, Heat, Eq2 };
 const char* weight_method_name(WeightMethod method);  // "auto", "heat", "eq2"
 WeightMethod resolve_weight_method(WeightMethod method, bool anatomy);
+// The method named "auto", "heat" or "eq2" into `method`; false for any other name.
+bool parse_weight_method(const std::string& name, WeightMethod& method);
 
 struct WeightOptions {
   WeightMethod method = WeightMethod::Auto;
@@ -49,6 +52,26 @@ int pruned_count(int ranked, double sum, const WeightOptions& o, WeightAtRank we
   int keep = ranked < o.max_influences ? ranked : o.max_influences;
   while (keep > 1 && weight_at_rank(keep - 1) / sum < o.prune) --keep;
   return keep;
+}
+
+// The first `keep` (>= 1) of influences ranked largest first, `at(k)` = (bone, weight) of rank k, normalised over
+// themselves: the ranks after the first get weight / sum, the first what they leave of 1, so the float sum is 1
+// up to one rounding. The one normalisation of Eq. 2's weights (and its GPU twin's order) and the heat weights.
+template <class At>
+VertexWeights normalised_top(int keep, At at) {
+  VertexWeights out;
+  out.count = keep;
+  double kept = 0;
+  for (int k = 0; k < keep; ++k) kept += at(k).second;
+  float others = 0;
+  for (int k = keep - 1; k >= 1; --k) {
+    out.bone[size_t(k)] = at(k).first;
+    out.weight[size_t(k)] = float(at(k).second / kept);
+    others += out.weight[size_t(k)];
+  }
+  out.bone[0] = at(0).first;
+  out.weight[0] = 1.0f - others;
+  return out;
 }
 
 // Throws aiw::Error(Usage) for options out of range and Error(Bind) for bones <= 0.

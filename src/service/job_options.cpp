@@ -147,14 +147,7 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
       bad(key, std::to_string(o.bind.resolution) + " is above this server's limit of " +
                    std::to_string(max_resolution) + " (aiw serve --max-resolution)");
   } else if (key == "weights") {
-    if (s == "auto")
-      o.bind.weights.method = WeightMethod::Auto;
-    else if (s == "heat")
-      o.bind.weights.method = WeightMethod::Heat;
-    else if (s == "eq2")
-      o.bind.weights.method = WeightMethod::Eq2;
-    else
-      bad(key, "must be auto, heat or eq2");
+    if (!parse_weight_method(s, o.bind.weights.method)) bad(key, "must be auto, heat or eq2");
   } else if (key == "facing") {
     o.bind.weights.facing = real(key, s, 0.0, 100.0);
   } else if (key == "alpha") {
