@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <glm/glm.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -53,6 +54,45 @@ inline CharacterPart box_part(const glm::vec3& lo, const glm::vec3& hi, int n, i
             p.indices.insert(p.indices.end(), {a, c, b, a, d, c});
         }
     }
+  return p;
+}
+
+// One connected part shaped by cubes: the outer faces of the cells `filled(x, y, z)` of an n.x x n.y x n.z grid
+// of cubes of side `cell` from `lo` (faces between a filled and an empty cell, outward, quads split in two;
+// corners shared, so the part is one closed surface where its cells touch face to face).
+template <class Filled>
+CharacterPart cells_part(const glm::vec3& lo, float cell, const glm::ivec3& n, Filled filled, int skin) {
+  CharacterPart p;
+  p.skin = skin;
+  std::map<std::array<int, 3>, uint32_t> corner;
+  auto at = [&](glm::ivec3 c) {
+    const auto [it, fresh] = corner.try_emplace({c.x, c.y, c.z}, uint32_t(p.positions.size()));
+    if (fresh) p.positions.push_back(lo + glm::vec3(c) * cell);
+    return it->second;
+  };
+  auto inside = [&](glm::ivec3 c) {
+    return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < n.x && c.y < n.y && c.z < n.z && filled(c.x, c.y, c.z);
+  };
+  for (int z = 0; z < n.z; ++z)
+    for (int y = 0; y < n.y; ++y)
+      for (int x = 0; x < n.x; ++x)
+        for (int axis = 0; axis < 3; ++axis)
+          for (int side = 0; side < 2; ++side) {
+            const glm::ivec3 c(x, y, z);
+            glm::ivec3 out = c;
+            out[axis] += side ? 1 : -1;
+            if (!inside(c) || inside(out)) continue;
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            glm::ivec3 q = c;
+            q[axis] += side;
+            glm::ivec3 qu = q, quv = q, qv = q;
+            qu[u] += 1, quv[u] += 1, quv[v] += 1, qv[v] += 1;
+            const uint32_t a = at(q), b = at(qu), cc = at(quv), d = at(qv);
+            if (side)
+              p.indices.insert(p.indices.end(), {a, b, cc, a, cc, d});
+            else
+              p.indices.insert(p.indices.end(), {a, cc, b, a, d, cc});
+          }
   return p;
 }
 

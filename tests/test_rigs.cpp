@@ -320,3 +320,59 @@ TEST_CASE("rigs: end-blends drops a grandparent's tail only at a chain's end, be
   CHECK(w[2].weight == before[2].weight);
   CHECK(w[3].weight == before[3].weight);
 }
+
+namespace {
+
+// The mean weight of joint `name` over the vertices of part `prim` for which `where` holds.
+double mean_weight(const GltfDocument& doc, size_t prim, const std::string& name,
+                   const std::function<bool(const glm::vec3&)>& where) {
+  const SkinnedPrimitive& p = doc.primitives[prim];
+  double sum = 0;
+  int n = 0;
+  for (size_t v = 0; v < p.positions.size(); ++v) {
+    if (!where(p.positions[v])) continue;
+    ++n;
+    for (int k = 0; k < 8; ++k)
+      if (doc.skins[size_t(p.skin)].joints[p.original_joints[v][k]].name == name) sum += p.original_weights[v][k];
+  }
+  return n ? sum / n : -1.0;
+}
+
+// A head with an open mouth on a neck, one closed surface of 0.25 cubes: the neck column (z -1.5..0, y 0..7.5),
+// the upper jaw (z 0..4, y 6..7.5) and the lower jaw (z 0..4, y 4..5), the mouth between them. Neck bone up the
+// column to the head joint at the jaw's hinge; the head bone runs forward through the upper jaw.
+Character open_mouth_character() {
+  Character c;
+  const int neck = c.add("Neck", -1, {0, 1, -0.75});
+  const int head = c.add("Head", neck, {0, 4.5, -0.75});
+  c.add("Head_end", head, {0, 6.75, 3.6});
+  c.skins = {{neck, head}};
+  const float cell = 0.25f;
+  c.parts = {test::cells_part(
+      {-1, 0, -1.5f}, cell, {8, 30, 22},
+      [&](int, int y, int z) {
+        const float py = (float(y) + 0.5f) * cell, pz = -1.5f + (float(z) + 0.5f) * cell;
+        return pz < 0 || py > 6 || py < 5;
+      },
+      0)};
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("rigs: a lower jaw behind an open mouth, which cannot see the head bone, blends with the neck (visibility)",
+          "[rigs]") {
+  // Blender's bone heat gives a vertex no heat from a nearest bone it cannot see: the jaw's underside faces away
+  // from the head bone across the mouth, which it would take by facing, and takes its weights from where it
+  // joins the neck instead (the artists' open-mouthed dinosaurs: about half neck on the lower jaw).
+  test::TempDir dir("aiw-rigs");
+  const auto front_jaw = [](const glm::vec3& p) { return p.z > 2.5f && p.y < 5.1f; };
+  const GltfDocument seen = bind_character(open_mouth_character(), dir);
+  const GltfDocument plain = bind_character(open_mouth_character(), dir, "--visibility off");
+  const double with = mean_weight(seen, 0, "Neck", front_jaw), without = mean_weight(plain, 0, "Neck", front_jaw);
+  INFO("Neck weight on the front of the lower jaw: visibility on " << with << ", off " << without);
+  CHECK(with > 0.7);
+  CHECK(with > without + 0.08);
+  // the upper jaw sees the head bone and keeps it
+  CHECK(mean_weight(seen, 0, "Head", [](const glm::vec3& p) { return p.z > 2.5f && p.y > 5.9f; }) > 0.95);
+}

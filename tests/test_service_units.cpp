@@ -99,6 +99,12 @@ TEST_CASE("service: job options take aiw bind's names, defaults and limits, and 
   CHECK(d.bind.weights.facing == cli.weights.facing);
   CHECK(parse({{"facing", "0"}}).bind.weights.facing == 0.0);
   CHECK_THROWS(parse({{"facing", "-1"}}));
+  CHECK(d.bind.weights.visibility == cli.weights.visibility);
+  CHECK(d.bind.weights.chain_handover == cli.weights.chain_handover);
+  CHECK_FALSE(parse({{"visibility", "false"}}).bind.weights.visibility);
+  CHECK_THROWS(parse({{"visibility", "maybe"}}));
+  CHECK(parse({{"chain-handover", "0"}}).bind.weights.chain_handover == 0.0);
+  CHECK_THROWS(parse({{"chain-handover", "1.5"}}));
 
   const nlohmann::json j = {{"resolution", 48}, {"exclude-joints", {"x", "y"}}, {"prune", 0}};
   const JobOptions fromj = parse({}, &j);

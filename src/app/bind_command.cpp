@@ -33,6 +33,17 @@ static void add_weight_options(CLI::App* b, WeightOptions& w) {
                 "across a crease (an ankle, an armpit): its distance x 2 / (cos + 1 + F); larger is milder, 0 off")
       ->default_val(w.facing)
       ->check(CLI::Range(0.0, 100.0));
+  b->add_option("--visibility", w.visibility,
+                "with --weights heat: a vertex that cannot see its nearest bone through the skin (a lower jaw behind "
+                "an open mouth, skin under an outfit) takes its weights from its neighbours, as in Blender: on|off")
+      ->type_name("on|off")
+      ->default_str("on");
+  b->add_option(
+       "--chain-handover", w.chain_handover,
+       "with --weights heat: where a vertex's nearest bones lie in different chains (a lower leg and an IK "
+       "foot, two fingers), choose between them by A x the straight-line + (1 - A) x the voxel distance; 0 off")
+      ->default_val(w.chain_handover)
+      ->check(CLI::Range(0.0, 1.0));
   b->add_option("--prune", w.prune, "with --weights eq2: drop weights below this share before keeping the largest")
       ->default_val(w.prune)
       ->check(CLI::Range(0.0, 0.99));

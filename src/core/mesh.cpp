@@ -1,5 +1,6 @@
 #include "core/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,6 +24,22 @@ glm::dvec3 TriMesh::bbox_max() const {
   glm::dvec3 m(-std::numeric_limits<double>::infinity());
   for (const auto& p : positions) m = glm::max(m, glm::dvec3(p));
   return m;
+}
+
+std::vector<uint32_t> surface_parts(const TriMesh& mesh) {
+  std::vector<uint32_t> up(mesh.positions.size());
+  for (uint32_t v = 0; v < up.size(); ++v) up[v] = v;
+  auto root = [&](uint32_t v) {
+    while (up[v] != v) v = up[v] = up[up[v]];
+    return v;
+  };
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) {
+      const uint32_t a = root(t[0]), b = root(t[k]);
+      up[std::max(a, b)] = std::min(a, b);
+    }
+  for (uint32_t v = 0; v < up.size(); ++v) up[v] = root(v);
+  return up;
 }
 
 void check_mesh(const TriMesh& mesh, const std::string& what) {

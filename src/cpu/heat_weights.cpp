@@ -14,17 +14,19 @@ namespace aiw {
 
 namespace {
 
-// Per vertex: H(v) and the bones that share p(v) (the nearest within the tie), from the distance rows.
+// Per vertex: H(v) and the bones that share p(v), from the distance rows: the nearest within the tie (`chosen`),
+// less those the vertex cannot see (`bone`).
 struct Nearest {
-  std::vector<double> h;                    // c(v) / d(v)^2, d in mesh units
-  std::vector<std::vector<uint32_t>> bone;  // the c(v) nearest bones
+  std::vector<double> h;                      // c(v) / d(v)^2, d in mesh units, c(v) the seen nearest bones
+  std::vector<std::vector<uint32_t>> bone;    // the nearest bones the vertex sees
+  std::vector<std::vector<uint32_t>> chosen;  // the nearest bones
 };
 
 Nearest nearest_bones(const std::vector<double>& distances, const std::vector<double>& selection, size_t nv, size_t nb,
                       double width, const HeatConstants& k) {
   Nearest out;
   out.h.assign(nv, 0.0);
-  out.bone.resize(nv);
+  out.chosen.resize(nv);
   std::vector<size_t> unreached;
   const std::vector<double>& choice = selection.empty() ? distances : selection;
   for (size_t v = 0; v < nv; ++v) {
@@ -37,14 +39,39 @@ Nearest nearest_bones(const std::vector<double>& distances, const std::vector<do
     double d = std::numeric_limits<double>::infinity();  // the distance through the body of the chosen bones
     for (size_t b = 0; b < nb; ++b)
       if (row[b] <= best * (1.0 + k.tie)) {
-        out.bone[v].push_back(uint32_t(b));
+        out.chosen[v].push_back(uint32_t(b));
         d = std::min(d, distances[v * nb + b]);
       }
     d = std::max(d, k.min_distance) * width;
-    out.h[v] = k.c * double(out.bone[v].size()) / (d * d);
+    out.h[v] = k.c * double(out.chosen[v].size()) / (d * d);
   }
   if (!unreached.empty()) fail_unreached_vertices(unreached);
+  out.bone = out.chosen;
   return out;
+}
+
+// Blender's visibility: a nearest bone the vertex cannot see gives it no heat, and a vertex that sees none of its
+// nearest bones gets H = 0 (its weights come from its neighbours: a lower jaw behind an open mouth). A connected
+// part of the skin in which no vertex sees its nearest bones keeps them all (it would have no heat at all).
+void drop_hidden(const TriMesh& mesh, const BoneVisible& visible, int threads, Nearest& near) {
+  const size_t nv = near.h.size();
+  std::vector<std::vector<uint32_t>> seen(nv);
+  parallel_for(
+      nv, threads,
+      [&](size_t v) {
+        for (uint32_t b : near.chosen[v])
+          if (visible(v, b)) seen[v].push_back(b);
+      },
+      256);
+  const std::vector<uint32_t> part = surface_parts(mesh);
+  std::vector<char> lit(nv, 0);  // per part (its label)
+  for (size_t v = 0; v < nv; ++v)
+    if (!seen[v].empty()) lit[part[v]] = 1;
+  for (size_t v = 0; v < nv; ++v) {
+    if (!lit[part[v]] || seen[v].size() == near.chosen[v].size()) continue;
+    near.h[v] *= double(seen[v].size()) / double(near.chosen[v].size());
+    near.bone[v] = std::move(seen[v]);
+  }
 }
 
 // (L + 4 A H): the symmetric form of Blender's row-scaled system L / (4 A) + H (its vertex areas are twice the
@@ -79,9 +106,11 @@ VertexWeights top_influences(std::vector<std::pair<float, uint16_t>>& r, int max
 
 std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<double>& distances,
                                         const std::vector<double>& selection, int bones, double voxel_width,
-                                        int max_influences, int threads, const HeatConstants& constants) {
+                                        int max_influences, int threads, const BoneVisible& visible,
+                                        const HeatConstants& constants) {
   const size_t nv = mesh.positions.size(), nb = size_t(bones);
-  const Nearest near = nearest_bones(distances, selection, nv, nb, voxel_width, constants);
+  Nearest near = nearest_bones(distances, selection, nv, nb, voxel_width, constants);
+  if (visible) drop_hidden(mesh, visible, threads, near);
   const CotanLaplacian lap = cotan_laplacian(mesh);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(heat_matrix(lap, near));
   if (solver.info() != Eigen::Success) return {};
@@ -110,7 +139,7 @@ std::vector<VertexWeights> heat_weights(const TriMesh& mesh, const std::vector<d
     for (size_t b = 0; b < nb; ++b)
       if (solution[v * nb + b] > 0) row.emplace_back(solution[v * nb + b], uint16_t(b));
     if (row.empty())  // every solution faded out here: the nearest bones, as p
-      for (uint32_t b : near.bone[v]) row.emplace_back(1.0f, uint16_t(b));
+      for (uint32_t b : near.chosen[v]) row.emplace_back(1.0f, uint16_t(b));
     out[v] = top_influences(row, max_influences);
   }
   return out;

@@ -43,6 +43,7 @@ void check_weight_options(const WeightOptions& o, int bones) {
   if (!(o.alpha >= 0 && o.alpha <= 1)) fail(ErrorKind::Usage, "alpha must be in [0, 1]");
   if (!(o.prune >= 0 && o.prune < 1)) fail(ErrorKind::Usage, "prune must be in [0, 1)");
   if (!(o.facing >= 0 && o.facing <= 100)) fail(ErrorKind::Usage, "facing must be in [0, 100]");
+  if (!(o.chain_handover >= 0 && o.chain_handover <= 1)) fail(ErrorKind::Usage, "chain-handover must be in [0, 1]");
   if (bones <= 0) fail(ErrorKind::Bind, "no bone can carry weight");
 }
 

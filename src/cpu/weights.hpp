@@ -34,8 +34,10 @@ struct WeightOptions {
   WeightMethod method = WeightMethod::Auto;
   double alpha = 0.7;      // Eq. 2 only, as prune
   double facing = 1.0;     // heat only: how much a vertex prefers the bone it faces away from (cpu/facing.hpp); 0 off
-  int max_influences = 4;  // 1..8
-  double prune = 0.1;      // relative threshold, 0 keeps everything (default chosen by measuring, README)
+  bool visibility = true;  // heat only: a nearest bone behind the skin gives no heat (pipeline/bone_visibility.hpp)
+  double chain_handover = 0.75;  // heat only: straight-line share between chains (pipeline/chain_handover.hpp); 0 off
+  int max_influences = 4;        // 1..8
+  double prune = 0.1;            // relative threshold, 0 keeps everything (default chosen by measuring, README)
 };
 
 struct VertexWeights {

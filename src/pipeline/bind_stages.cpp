@@ -6,14 +6,17 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <thread>
 #include <unordered_map>
 
 #include "core/error.hpp"
-#include "cpu/facing.hpp"
 #include "cpu/heat_weights.hpp"
+#include "cpu/segment_occlusion.hpp"
+#include "pipeline/bone_visibility.hpp"
 #include "pipeline/candidate_tail.hpp"
 #include "pipeline/candidates_choice.hpp"
+#include "pipeline/chain_handover.hpp"
 #include "pipeline/chain_weights.hpp"
 #include "pipeline/end_blends.hpp"
 #include "pipeline/sampling.hpp"
@@ -192,6 +195,7 @@ SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const Vox
         continue;
       }
       sb.sources = segment_sources(vg.graph, sk.segments[j]);
+      sb.segments = sk.segments[j];
     }
     jr.sources = sb.sources.size();
     if (sb.sources.empty()) {
@@ -304,11 +308,16 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
   SkinWeights out;
   if (options.method == WeightMethod::Heat) {  // on the CPU for both paths: one sparse factorisation
     const std::vector<double> d = distances_from_fixed_point(distances.solved.sampled, offsets, int(bones));
-    const std::vector<double> facing =
-        options.facing > 0
-            ? facing_distances(welded.mesh, d, int(bones), bone_points(skin_bones, vg, grid), options.facing)
-            : std::vector<double>{};
-    out.weights = heat_weights(welded.mesh, d, facing, int(bones), grid.width, options.max_influences, 0);
+    HeatBones hb{{}, bone_points(skin_bones, vg, grid), {}};
+    for (const SolveBone& b : skin_bones.bones) hb.segments.push_back(b.segments);
+    if (options.chain_handover > 0) hb.links = hierarchy_links(group.skeleton, bone_joints(skin_bones));
+    const std::vector<double> selection =
+        heat_selection(welded.mesh, d, hb, grid.width, options.facing, options.chain_handover);
+    std::optional<SegmentOcclusion> occlusion;
+    if (options.visibility) occlusion.emplace(welded.mesh);
+    const BoneVisible visible =
+        options.visibility ? bone_visibility(welded.mesh, vg.graph, hb.points, *occlusion) : BoneVisible{};
+    out.weights = heat_weights(welded.mesh, d, selection, int(bones), grid.width, options.max_influences, 0, visible);
     if (out.weights.empty())
       out.fallback =
           "the heat weights' system could not be solved on this skin (degenerate triangles?); its "

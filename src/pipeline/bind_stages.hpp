@@ -94,6 +94,7 @@ struct SolveBone {  // one weighted joint
   bool anatomic = false;
   int anatomy_index = -1;
   std::vector<uint32_t> sources;  // compact voxels
+  std::vector<Segment> segments;  // the rig rules' segments that gave the sources (mesh units); none for anatomy
 };
 struct JointReport {
   std::string name, role;                  // role: joint_role_name, "anatomy bone" or "no voxel in the skin"

@@ -94,6 +94,8 @@ nlohmann::json bind_report(const std::vector<nlohmann::json>& skins, bool anatom
       {"neighbors", opt.neighbors},
       {"weights", weight_method_name(opt.weights.method)},
       {"facing", opt.weights.facing},
+      {"visibility", opt.weights.visibility},
+      {"chain_handover", opt.weights.chain_handover},
       {"alpha", opt.weights.alpha},
       {"max_influences", opt.weights.max_influences},
       {"prune", opt.weights.prune},

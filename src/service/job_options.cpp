@@ -12,24 +12,11 @@
 namespace aiw {
 namespace {
 
-const std::vector<std::string> kKeys = {"resolution",
-                                        "weights",
-                                        "facing",
-                                        "alpha",
-                                        "max-influences",
-                                        "prune",
-                                        "neighbors",
-                                        "include-joints",
-                                        "exclude-joints",
-                                        "disable-rules",
-                                        "chain-sharpness",
-                                        "end-sharpness",
-                                        "verify",
-                                        "preview",
-                                        "name",
-                                        "anatomy",
-                                        "rig",
-                                        "map"};
+const std::vector<std::string> kKeys = {
+    "resolution",     "weights",        "facing",          "visibility",    "chain-handover",
+    "alpha",          "max-influences", "prune",           "neighbors",     "include-joints",
+    "exclude-joints", "disable-rules",  "chain-sharpness", "end-sharpness", "verify",
+    "preview",        "name",           "anatomy",         "rig",           "map"};
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   fail(ErrorKind::Usage, "option " + key + ": " + what);
@@ -150,6 +137,10 @@ void apply(JobOptions& o, const std::string& key, const std::vector<std::string>
     if (!parse_weight_method(s, o.bind.weights.method)) bad(key, "must be auto, heat or eq2");
   } else if (key == "facing") {
     o.bind.weights.facing = real(key, s, 0.0, 100.0);
+  } else if (key == "visibility") {
+    o.bind.weights.visibility = boolean(key, s);
+  } else if (key == "chain-handover") {
+    o.bind.weights.chain_handover = real(key, s, 0.0, 1.0);
   } else if (key == "alpha") {
     o.bind.weights.alpha = real(key, s, 0.0, 1.0);
   } else if (key == "max-influences") {
@@ -196,6 +187,8 @@ nlohmann::json JobOptions::to_json() const {
   return {{"resolution", bind.resolution},
           {"weights", weight_method_name(bind.weights.method)},
           {"facing", bind.weights.facing},
+          {"visibility", bind.weights.visibility},
+          {"chain-handover", bind.weights.chain_handover},
           {"alpha", bind.weights.alpha},
           {"max-influences", bind.weights.max_influences},
           {"prune", bind.weights.prune},
