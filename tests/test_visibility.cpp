@@ -75,6 +75,28 @@ TEST_CASE("segment occlusion: a segment into the body crosses nothing, one throu
   CHECK(occ2.crossing(vertex_at(two, {3, 1, 1}), {4, 1, 1}, 0.0) == Crossing::None);
 }
 
+TEST_CASE("segment occlusion: flat skins (one sheet, two parallel sheets)", "[visibility]") {
+  const auto sheet = [](float z) {
+    test::CharacterPart p;
+    for (int j = 0; j <= 4; ++j)
+      for (int i = 0; i <= 4; ++i) p.positions.push_back({float(i), float(j), z});
+    for (uint32_t j = 0; j < 4; ++j)
+      for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t a = j * 5 + i;
+        p.indices.insert(p.indices.end(), {a, a + 1, a + 6, a, a + 6, a + 5});
+      }
+    return p;
+  };
+  const TriMesh one = mesh_of({sheet(0)});
+  const SegmentOcclusion occ(one);
+  CHECK(occ.crossing(vertex_at(one, {0, 0, 0}), {3.5, 2.5, 1}, 0.0) == Crossing::None);  // leaves the sheet
+  CHECK(occ.crossing(vertex_at(one, {0, 0, 0}), {3.5, 2.5, -1}, 0.0) == Crossing::None);
+  const TriMesh two = mesh_of({sheet(0), sheet(1)});
+  const SegmentOcclusion occ2(two);
+  CHECK(occ2.crossing(vertex_at(two, {0, 0, 0}), {2.5, 2.5, 2}, 0.0) == Crossing::OtherPart);
+  CHECK(occ2.crossing(vertex_at(two, {0, 0, 0}), {2.5, 2.5, 0.5}, 0.0) == Crossing::None);
+}
+
 TEST_CASE("bone visibility: a lower jaw does not see a bone across the open mouth, but a grazing segment does",
           "[visibility]") {
   const TriMesh head = mesh_of({test::cells_part({0, 0, 0}, 1.0f, kCells, c_shape, 0)});

@@ -9,7 +9,9 @@ namespace aiw {
 SegmentOcclusion::SegmentOcclusion(const TriMesh& mesh) : mesh_(mesh), part_(surface_parts(mesh)) {
   if (mesh.triangles.empty()) return;
   const glm::dvec3 lo = mesh.bbox_min(), hi = mesh.bbox_max();
-  const glm::dvec3 extent = glm::max(hi - lo, glm::dvec3(1e-9 * std::max(1.0, glm::length(hi - lo))));
+  // a flat or thin mesh is given some depth, so that its cells stay about as many as wanted
+  const double longest = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
+  const glm::dvec3 extent = glm::max(hi - lo, glm::dvec3(longest / 64.0));
   const double cells_wanted = std::max(1.0, double(mesh.triangles.size()) / 2.0);
   const double side = std::cbrt(extent.x * extent.y * extent.z / cells_wanted);
   for (int a = 0; a < 3; ++a) dims_[a] = std::clamp(int(std::ceil(extent[a] / side)), 1, 512);
