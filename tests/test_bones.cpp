@@ -252,9 +252,31 @@ TEST_CASE("bones: the file's bone axis is found and extends joints with no child
         "-Y");
 }
 
+TEST_CASE("bones: a joint with a child along the bone axis is the segment to it (axis-children)", "[bones]") {
+  // a spine up the bar with a side child (an arm off to +x) and a child along the axis (the neck): the spine's
+  // bone is its tail, the neck; the arm hangs from its side (frames: identity, so the axis is +Y)
+  Skin s;
+  s.joints = {joint_at("spine", -1, {0, 1, 0}), joint_at("neck", 0, {0, 5, 0}), joint_at("arm", 0, {0.9, 3, 0}),
+              joint_at("head", 1, {0, 7, 0})};
+  s.joints[2].tips = {tip_at({0, 1, 0})};
+  s.joints[3].tips = {tip_at({0, 2, 0})};
+  JointRules rules;
+  const SkeletonBones b = build_bones(s, pose_of(s), rules, query(bar));
+  REQUIRE(b.axis.found);
+  REQUIRE(b.segments[0].size() == 1);
+  CHECK(b.segments[0][0].b == glm::dvec3(0, 5, 0));
+  CHECK(b.rule[0] == "child joints along the bone axis (axis-children)");
+  CHECK(b.rule[1] == "child joints");  // its one child lies along the axis: nothing dropped
+  rules.rules.axis_children = false;
+  const SkeletonBones all = build_bones(s, pose_of(s), rules, query(bar));
+  CHECK(all.segments[0].size() == 2);
+  CHECK(all.rule[0] == "child joints");
+}
+
 TEST_CASE("rig rules: --disable-rules names are checked", "[bones]") {
   RigRules r;
-  disable_rig_rules(r, {"tip-nodes", "bone-axis"});
+  disable_rig_rules(r, {"tip-nodes", "bone-axis", "axis-children"});
+  CHECK_FALSE(r.axis_children);
   CHECK_FALSE(r.tip_nodes);
   CHECK_FALSE(r.bone_axis);
   CHECK(r.far_joints);

@@ -87,7 +87,8 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->delimiter(',');
   b->add_option("--disable-rules", cmd.disable_rules,
                 "rig rules to turn off (comma-separated): trust-bind-matrices, tip-nodes, far-joints, near-joints, "
-                "bone-axis, chain-boundaries, end-blends, or all (see the README, \"Which joints get weight\")")
+                "bone-axis, axis-children, chain-boundaries, end-blends, or all (see the README, \"Which joints get "
+                "weight\")")
       ->delimiter(',');
   b->add_option("--chain-sharpness", cmd.options.joints.rules.chain_power,
                 "how sharply a vertex between bones far apart in the skeleton (a foot under an IK controller and "

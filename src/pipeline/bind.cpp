@@ -107,6 +107,7 @@ nlohmann::json bind_skin(const GltfDocument& doc, const SkinGroup& group, const 
 BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& options, Progress& progress) {
   BindOptions opt = options;
   opt.weights.method = resolve_weight_method(options.weights.method, anatomy != nullptr);
+  if (opt.weights.method != WeightMethod::Heat) opt.joints.rules.axis_children = false;  // a heat-weights rule
   if (opt.neighbors != 6 && opt.neighbors != 26) fail(ErrorKind::Usage, "--neighbors must be 6 or 26");
   check_weight_options(opt.weights, 1);
   if (opt.candidates < kCandidatesAuto || (opt.candidates > 0 && opt.candidates < opt.weights.max_influences))

@@ -124,17 +124,19 @@ Segment ray(const SkinQuery& q, const glm::dvec3& from, const glm::dvec3& dir, c
   return {from, end};
 }
 
+// Whether p lies along direction `dir` from joint j (within about 18 degrees).
+bool along(const Rig& rig, size_t j, const glm::dvec3& p, const glm::dvec3& dir) {
+  const glm::dvec3 d = p - rig.pos[j];
+  return glm::length(d) > 0 && glm::dot(glm::normalize(d), dir) > 0.95;
+}
+
 // Whether any of joint j's child nodes (child joints, tip nodes) lies along `dir` from it.
 bool child_along(const Rig& rig, size_t j, const glm::dvec3& dir, bool with_tips) {
-  auto along = [&](const glm::dvec3& p) {
-    const glm::dvec3 d = p - rig.pos[j];
-    return glm::length(d) > 0 && glm::dot(glm::normalize(d), dir) > 0.95;
-  };
   for (int c : rig.children[j])
-    if (along(rig.pos[c])) return true;
+    if (along(rig, j, rig.pos[c], dir)) return true;
   if (with_tips)
     for (const glm::dvec3& t : rig.tips[j])
-      if (along(t)) return true;
+      if (along(rig, j, t, dir)) return true;
   return false;
 }
 
@@ -175,8 +177,20 @@ void assign_roles(const Rig& rig, const JointRules& rules, const SkinQuery& q, S
 void joint_segments(const Rig& rig, size_t j, const JointRules& rules, const SkinQuery& q, SkeletonBones& out) {
   std::vector<Segment>& segs = out.segments[j];
   std::vector<std::string> parts;
-  for (int c : rig.children[j]) segs.push_back({rig.pos[j], rig.pos[c]});
-  if (!rig.children[j].empty()) parts.push_back("child joints");
+  // axis-children: a bone with a child along the file's bone axis is the segment to it (its tail in the authoring
+  // tool); children off the axis (the legs under the hips, the ears under the neck) hang from its side
+  const bool on_axis =
+      rules.rules.axis_children && out.axis.found && child_along(rig, j, out.axis.direction(rig.frame[j]), false);
+  size_t side = 0;
+  for (int c : rig.children[j]) {
+    if (on_axis && !along(rig, j, rig.pos[c], out.axis.direction(rig.frame[j]))) {
+      ++side;
+      continue;
+    }
+    segs.push_back({rig.pos[j], rig.pos[c]});
+  }
+  if (!rig.children[j].empty())
+    parts.push_back(side ? "child joints along the bone axis (axis-children)" : "child joints");
   const bool leaf = rig.children[j].empty();
   const bool tips = rules.rules.tip_nodes && leaf && !rig.tips[j].empty();
   if (tips) {

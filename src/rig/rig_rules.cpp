@@ -5,14 +5,15 @@
 namespace aiw {
 
 const std::vector<std::string>& rig_rule_names() {
-  static const std::vector<std::string> names = {"trust-bind-matrices", "tip-nodes",        "far-joints", "near-joints",
-                                                 "bone-axis",           "chain-boundaries", "end-blends"};
+  static const std::vector<std::string> names = {"trust-bind-matrices", "tip-nodes", "far-joints",
+                                                 "near-joints",         "bone-axis", "axis-children",
+                                                 "chain-boundaries",    "end-blends"};
   return names;
 }
 
 static bool* rule_flag(RigRules& r, const std::string& name) {
-  bool* flags[] = {&r.trust_bind_matrices, &r.tip_nodes,        &r.far_joints, &r.near_joints,
-                   &r.bone_axis,           &r.chain_boundaries, &r.end_blends};
+  bool* flags[] = {&r.trust_bind_matrices, &r.tip_nodes,     &r.far_joints,       &r.near_joints,
+                   &r.bone_axis,           &r.axis_children, &r.chain_boundaries, &r.end_blends};
   const auto& names = rig_rule_names();
   for (size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return flags[i];

@@ -14,6 +14,8 @@ struct RigRules {
   bool far_joints = true;           // "far-joints": joints far outside the skin get no weight
   bool near_joints = true;          // "near-joints": joints near the skin take the nearest voxel
   bool bone_axis = true;            // "bone-axis": the file's bone axis extends joints with no child along it
+  bool axis_children = true;        // "axis-children": heat weights only: a joint with a child along the bone axis
+                                    // gets segments to such children only (Blender's one tail per bone)
   bool chain_boundaries = true;     // "chain-boundaries": sharper hand-over between separate root chains
   double chain_power = 2.0;         // its sharpness (pipeline/chain_weights.hpp); 1 is the rule off
   bool end_blends = true;           // "end-blends": at a chain's end a vertex blends two bones, not three
