@@ -284,10 +284,15 @@ async function checkToken(browser, work) {
     await page.setInputFiles('#model-file', MODEL);
     await page.click('details.more summary');  // More options
     await page.selectOption('#opt-weights', 'eq2');
+    await page.fill('#opt-chain-handover', '0.5');
+    await page.uncheck('#opt-visibility');
     await page.click('#start');
     let s = await waitFor(page, 'the bind on the token server', (x) => loaded(x) || x.error, 60000);
     check('token server: with the token the bind runs and shows', loaded(s), s.error ? s.error.message : '');
     check('the weights choice (More options) reaches the job: eq2', loaded(s) && s.job.options.weights === 'eq2',
+      loaded(s) ? JSON.stringify(s.job.options) : '');
+    check('the heat options (More options) reach the job: chain-handover 0.5, visibility off',
+      loaded(s) && s.job.options['chain-handover'] === 0.5 && s.job.options.visibility === false,
       loaded(s) ? JSON.stringify(s.job.options) : '');
     await page.reload();
     await page.waitForFunction(() => window.aiwPage);

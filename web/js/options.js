@@ -8,6 +8,7 @@ export const OPTIONS = [
   { name: 'max-influences', cli: '--max-influences', def: 4, min: 1, max: 8, integer: true },
   { name: 'alpha', cli: '--alpha', def: 0.7, min: 0, max: 1 },
   { name: 'prune', cli: '--prune', def: 0.1, min: 0, max: 0.99 },
+  { name: 'chain-handover', cli: '--chain-handover', def: 0.75, min: 0, max: 1 },
 ];
 
 const $ = (id) => document.getElementById(id);
@@ -59,6 +60,7 @@ export async function readForm() {
   }
   const weights = $('opt-weights').value;  // aiw bind --weights; auto is the server's default
   if (weights !== 'auto') options.weights = weights;
+  if (!$('opt-visibility').checked) options.visibility = false;  // aiw bind --visibility off
   const mode = document.querySelector('input[name="anatomy"]:checked').value;
   let anatomy = null;
   if (mode === 'auto') options.anatomy = 'auto';
