@@ -139,7 +139,8 @@ TEST_CASE("facing: a vertex in a crease takes the bone it faces away from, not t
   std::vector<double> d;
   for (size_t v = 0; v < 4; ++v) d.insert(d.end(), {1.0, 0.9, 5.0});
   const std::vector<std::vector<glm::dvec3>> points = {{{0, -1, 0}}, {{0, 1, 0}}, {{0, -5, 0}}};
-  const std::vector<double> s = facing_distances(patch, d, 3, points, 1.0);
+  NearestSources sources(patch, points);
+  const std::vector<double> s = facing_distances(patch, d, sources, 1.0);
   for (size_t v = 0; v < 4; ++v) {
     CHECK(s[v * 3 + 0] < s[v * 3 + 1]);
     CHECK(std::isinf(s[v * 3 + 2]));  // 5 > 3 x the nearest 0.9: no cosine makes it the nearest

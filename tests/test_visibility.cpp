@@ -105,14 +105,15 @@ TEST_CASE("bone visibility: a lower jaw does not see a bone across the open mout
   const uint32_t floor = vertex_at(head, {0, 1, 3});  // the top of the lower jaw (the mouth's floor)
   const uint32_t chin = vertex_at(head, {0, 0, 3});   // its underside
   const TraversalGraph graph = cells_graph(c_shape);  // the mouth is outside the body
-  const BoneVisible visible = bone_visibility(head, graph, points, occ);
+  const NearestSources sources(head, points);
+  const BoneVisible visible = bone_visibility(head, graph, sources, occ);
   CHECK_FALSE(visible(chin, 0));  // through the lower jaw, the mouth and the palate
   CHECK_FALSE(visible(floor, 0));
   CHECK(visible(chin, 1));  // its own jaw
   // the same surface, but every voxel of the box counted in the body: crossings of the skin's own part no longer
   // hide (they graze the surface rather than leave the body)
   const TraversalGraph solid = cells_graph([](int, int, int) { return true; });
-  CHECK(bone_visibility(head, solid, points, occ)(chin, 0));
+  CHECK(bone_visibility(head, solid, sources, occ)(chin, 0));
 }
 
 TEST_CASE("heat weights: a vertex that cannot see its nearest bone takes its weights from its neighbours",
@@ -171,14 +172,15 @@ TEST_CASE(
   bones.points = {{{-2, 0, 0}}, {{1, 0, 0}}};
   const std::vector<double> voxel = {1.5, 3.0};  // but bone 0 nearer along the voxels
   bones.links = {{0, 3}, {3, 0}};
-  const std::vector<double> apart = heat_selection(m, voxel, bones, 1.0, 0.0, 0.75);
+  NearestSources sources(m, bones.points);
+  const std::vector<double> apart = heat_selection(m, voxel, bones, sources, 1.0, 0.0, 0.75);
   REQUIRE(apart.size() == 2);
   CHECK(apart[0] == Approx(0.75 * 2 + 0.25 * 1.5));
   CHECK(apart[1] == Approx(0.75 * 1 + 0.25 * 3.0));
   CHECK(apart[1] < apart[0]);      // bone 1 chosen
   bones.links = {{0, 1}, {1, 0}};  // parent and child
-  CHECK(heat_selection(m, voxel, bones, 1.0, 0.0, 0.75) == voxel);
-  CHECK(heat_selection(m, voxel, bones, 1.0, 0.0, 0.0).empty());  // both rules off: the distances choose
+  CHECK(heat_selection(m, voxel, bones, sources, 1.0, 0.0, 0.75) == voxel);
+  CHECK(heat_selection(m, voxel, bones, sources, 1.0, 0.0, 0.0).empty());  // both rules off: the distances choose
   const std::vector<double> straight = straight_distances(m, voxel, bones, 0.5);  // in widths of 0.5
   CHECK(straight == std::vector<double>{4.0, 2.0});
 }

@@ -8,6 +8,7 @@
 //
 // for the choice only (the heat's H keeps the distance through the body); measured on the dev set (README).
 #pragma once
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -19,11 +20,31 @@ namespace aiw {
 // so that they point out of the body; zero for a vertex on no triangle.
 std::vector<glm::dvec3> outward_vertex_normals(const TriMesh& mesh);
 
+// Per vertex and bone, the bone's source point (voxel centre, the mesh's units) nearest to the vertex: the facing
+// rule's direction and the end of the heat weights' visibility test (pipeline/bone_visibility.hpp). A search over
+// the bone's source points, done once per pair and kept, so that the hand-over's second choice
+// (pipeline/chain_handover.hpp) and the visibility test reuse what the facing rule found. Refers to `mesh` and
+// `points`, which must outlive it.
+class NearestSources {
+ public:
+  NearestSources(const TriMesh& mesh, const std::vector<std::vector<glm::dvec3>>& points);
+  // Found once and kept (one thread at a time). A bone without source points gives the vertex itself.
+  glm::dvec3 find(size_t v, uint32_t b);
+  // As kept, or searched now without keeping it (safe from several threads at once).
+  glm::dvec3 lookup(size_t v, uint32_t b) const;
+  size_t bones() const { return points_.size(); }
+
+ private:
+  const TriMesh& mesh_;
+  const std::vector<std::vector<glm::dvec3>>& points_;
+  std::vector<int32_t> index_;  // per (vertex, bone): into points_[bone]; -1 not searched yet
+  int32_t search(size_t v, uint32_t b) const;
+};
+
 // The selection distances s (row-major vertices x bones, as `distances`, +inf where the bone cannot be the
 // vertex's nearest: unreached, or farther than (2 + facing) / facing times the vertex's nearest distance, which
-// no cosine can make up for). bone_points: per bone, its source points (voxel centres, the mesh's units); the
-// direction is taken from the nearest of them.
-std::vector<double> facing_distances(const TriMesh& mesh, const std::vector<double>& distances, int bones,
-                                     const std::vector<std::vector<glm::dvec3>>& bone_points, double facing);
+// no cosine can make up for); the direction is taken from each bone's nearest source point.
+std::vector<double> facing_distances(const TriMesh& mesh, const std::vector<double>& distances, NearestSources& sources,
+                                     double facing);
 
 }  // namespace aiw

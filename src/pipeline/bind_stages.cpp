@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "cpu/facing.hpp"
 #include "cpu/heat_weights.hpp"
 #include "cpu/segment_occlusion.hpp"
 #include "pipeline/bone_visibility.hpp"
@@ -311,12 +312,13 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
     HeatBones hb{{}, bone_points(skin_bones, vg, grid), {}};
     for (const SolveBone& b : skin_bones.bones) hb.segments.push_back(b.segments);
     if (options.chain_handover > 0) hb.links = hierarchy_links(group.skeleton, bone_joints(skin_bones));
+    NearestSources sources(welded.mesh, hb.points);
     const std::vector<double> selection =
-        heat_selection(welded.mesh, d, hb, grid.width, options.facing, options.chain_handover);
+        heat_selection(welded.mesh, d, hb, sources, grid.width, options.facing, options.chain_handover);
     std::optional<SegmentOcclusion> occlusion;
     if (options.visibility) occlusion.emplace(welded.mesh);
     const BoneVisible visible =
-        options.visibility ? bone_visibility(welded.mesh, vg.graph, hb.points, *occlusion) : BoneVisible{};
+        options.visibility ? bone_visibility(welded.mesh, vg.graph, sources, *occlusion) : BoneVisible{};
     out.weights = heat_weights(welded.mesh, d, selection, int(bones), grid.width, options.max_influences, 0, visible);
     if (out.weights.empty())
       out.fallback =

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace aiw {
 
@@ -17,20 +16,12 @@ bool leaves_body(const TraversalGraph& graph, const glm::dvec3& a, const glm::dv
   return false;
 }
 
-glm::dvec3 nearest_point(const std::vector<glm::dvec3>& points, const glm::dvec3& p) {
-  double best = std::numeric_limits<double>::infinity();
-  glm::dvec3 out = p;
-  for (const glm::dvec3& q : points)
-    if (const double d2 = glm::dot(p - q, p - q); d2 < best) best = d2, out = q;
-  return out;
-}
-
 }  // namespace
 
-BoneVisible bone_visibility(const TriMesh& mesh, const TraversalGraph& graph,
-                            const std::vector<std::vector<glm::dvec3>>& points, const SegmentOcclusion& occlusion) {
-  return [&mesh, &graph, &points, &occlusion](size_t v, uint32_t b) {
-    const glm::dvec3 p(mesh.positions[v]), to = nearest_point(points[b], p);
+BoneVisible bone_visibility(const TriMesh& mesh, const TraversalGraph& graph, const NearestSources& sources,
+                            const SegmentOcclusion& occlusion) {
+  return [&mesh, &graph, &sources, &occlusion](size_t v, uint32_t b) {
+    const glm::dvec3 p(mesh.positions[v]), to = sources.lookup(v, b);
     switch (occlusion.crossing(uint32_t(v), to, graph.spec.width)) {
       case Crossing::None: return true;
       case Crossing::OtherPart: return false;

@@ -8,16 +8,18 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "cpu/facing.hpp"
 #include "cpu/heat_weights.hpp"
 #include "cpu/segment_occlusion.hpp"
 #include "cpu/traversal_graph.hpp"
 
 namespace aiw {
 
-// mesh: the welded skin (the grid's units); graph: its traversable voxels; points: per bone, its source voxel
-// centres (the mesh's units). Refers to all four arguments, which must outlive the predicate. A crossing within
-// one voxel of the segment's end does not count (the source voxel centre of a thin part may lie outside it).
-BoneVisible bone_visibility(const TriMesh& mesh, const TraversalGraph& graph,
-                            const std::vector<std::vector<glm::dvec3>>& points, const SegmentOcclusion& occlusion);
+// mesh: the welded skin (the grid's units); graph: its traversable voxels; sources: each bone's source voxel
+// centre nearest to each vertex (cpu/facing.hpp, as the facing rule left it). Refers to all four arguments, which
+// must outlive the predicate. A crossing within one voxel of the segment's end does not count (the source voxel
+// centre of a thin part may lie outside it).
+BoneVisible bone_visibility(const TriMesh& mesh, const TraversalGraph& graph, const NearestSources& sources,
+                            const SegmentOcclusion& occlusion);
 
 }  // namespace aiw

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "cpu/facing.hpp"
-
 namespace aiw {
 
 namespace {
@@ -25,9 +23,9 @@ double straight_distance(const HeatBones& bones, size_t b, const glm::dvec3& p) 
   return best;
 }
 
-std::vector<double> choice_rows(const TriMesh& mesh, const std::vector<double>& d, const HeatBones& bones,
+std::vector<double> choice_rows(const TriMesh& mesh, const std::vector<double>& d, NearestSources& sources,
                                 double facing) {
-  return facing > 0 ? facing_distances(mesh, d, int(bones.points.size()), bones.points, facing) : d;
+  return facing > 0 ? facing_distances(mesh, d, sources, facing) : d;
 }
 
 size_t nearest(const double* row, size_t nb) { return size_t(std::min_element(row, row + nb) - row); }
@@ -46,14 +44,14 @@ std::vector<double> straight_distances(const TriMesh& mesh, const std::vector<do
 }
 
 std::vector<double> heat_selection(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
-                                   double width, double facing, double handover) {
-  if (handover <= 0) return facing > 0 ? choice_rows(mesh, distances, bones, facing) : std::vector<double>{};
+                                   NearestSources& sources, double width, double facing, double handover) {
+  if (handover <= 0) return facing > 0 ? choice_rows(mesh, distances, sources, facing) : std::vector<double>{};
   const size_t nv = mesh.positions.size(), nb = bones.points.size();
   std::vector<double> blend = straight_distances(mesh, distances, bones, width);
   for (size_t i = 0; i < blend.size(); ++i)
     if (std::isfinite(blend[i])) blend[i] = handover * blend[i] + (1.0 - handover) * distances[i];
-  std::vector<double> rows = choice_rows(mesh, distances, bones, facing);
-  const std::vector<double> straight_rows = choice_rows(mesh, blend, bones, facing);
+  std::vector<double> rows = choice_rows(mesh, distances, sources, facing);
+  const std::vector<double> straight_rows = choice_rows(mesh, blend, sources, facing);
   for (size_t v = 0; v < nv; ++v) {
     const int link = bones.links[nearest(&rows[v * nb], nb)][nearest(&straight_rows[v * nb], nb)];
     if (link < 0 || link > 1)

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/mesh.hpp"
+#include "cpu/facing.hpp"
 #include "rig/bones.hpp"
 
 namespace aiw {
@@ -31,7 +32,8 @@ std::vector<double> straight_distances(const TriMesh& mesh, const std::vector<do
 
 // The selection rows for the heat weights: facing distances (facing > 0) of the voxel distances, rows replaced as
 // above when handover > 0. Empty when both are 0 (the heat weights then choose by the distances themselves).
+// `sources` (over bones.points) keeps the nearest source points the facing rule finds.
 std::vector<double> heat_selection(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
-                                   double width, double facing, double handover);
+                                   NearestSources& sources, double width, double facing, double handover);
 
 }  // namespace aiw
