@@ -15,7 +15,7 @@ file(GLOB AIW_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/core/*.
 # to; backend.cpp is left out: it chooses the Vulkan backend too, and the targets bring their own backend
 # (fuzz_backend.hpp).
 foreach(f bind_stages sampling sources skin_groups chain_weights end_blends candidate_tail candidates_choice
-          bone_visibility chain_handover)
+          bone_visibility chain_handover heat_candidates)
   list(APPEND AIW_FUZZ_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/pipeline/${f}.cpp)
 endforeach()
 add_library(aiw_fuzz_lib STATIC ${AIW_FUZZ_LIB_SOURCES})

@@ -90,8 +90,16 @@ TEST_CASE("candidates: the Vulkan path binds K below the bone count, byte-identi
   }
 }
 
-TEST_CASE("candidates: auto takes the 8 nearest from 56 bones, every bone below, and the report says why",
-          "[candidates]") {
+TEST_CASE(
+    "candidates: auto takes the 4 nearest from 16 bones with the heat weights, the 8 nearest from 56 with "
+    "Eq. 2, every bone below, and the report says why",
+    "[candidates]") {
+  CHECK(choose_candidates(kCandidatesAuto, 15, 4, 1, true).k == 0);
+  CHECK(choose_candidates(kCandidatesAuto, 16, 4, 1, true).k == 4);
+  CHECK(choose_candidates(kCandidatesAuto, 48, 6, 1, true).k == 6);  // never below --max-influences
+  CHECK(choose_candidates(kCandidatesAuto, 48, 4, 2, true).k == 0);  // different joint sets
+  CHECK_THAT(choose_candidates(kCandidatesAuto, 48, 4, 1, true).reason,
+             Catch::Contains("heat weights") && Catch::Contains("48 bones, at least 16"));
   CHECK(choose_candidates(kCandidatesAuto, 55, 4).k == 0);
   CHECK(choose_candidates(kCandidatesAuto, 56, 4).k == 8);
   CHECK(choose_candidates(kCandidatesAuto, 80, 8).k == 8);
@@ -106,9 +114,22 @@ TEST_CASE("candidates: auto takes the 8 nearest from 56 bones, every bone below,
   BindOptions opt;  // the default: auto
   opt.resolution = 48;
   Progress quiet(false);
-  const BindResult r = bind(cesium(), nullptr, opt, quiet);
+  const BindResult r = bind(cesium(), nullptr, opt, quiet);  // 19 bones, the heat weights: K = 4
   CHECK(r.report["options"]["candidates"] == "auto");
-  CHECK(r.report["skins"][0]["distance"]["candidates"] == 0);
+  CHECK(r.report["skins"][0]["distance"]["candidates"] == 4);
   CHECK_THAT(r.report["skins"][0]["distance"]["candidates_reason"].get<std::string>(),
+             Catch::Contains("heat weights") && Catch::Contains("the 4 nearest bones per voxel"));
+  opt.candidates = 0;  // and the same weights as every bone's field
+  const BindResult every = bind(cesium(), nullptr, opt, quiet);
+  REQUIRE(every.influences.size() == r.influences.size());
+  for (size_t p = 0; p < r.influences.size(); ++p) {
+    CHECK(r.influences[p].joints == every.influences[p].joints);
+    CHECK(r.influences[p].weights == every.influences[p].weights);
+  }
+  opt.candidates = kCandidatesAuto;  // Eq. 2: every bone's field below 56 bones
+  opt.weights.method = WeightMethod::Eq2;
+  const BindResult eq2 = bind(cesium(), nullptr, opt, quiet);
+  CHECK(eq2.report["skins"][0]["distance"]["candidates"] == 0);
+  CHECK_THAT(eq2.report["skins"][0]["distance"]["candidates_reason"].get<std::string>(),
              Catch::Contains("every bone's field"));
 }

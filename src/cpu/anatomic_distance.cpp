@@ -38,7 +38,7 @@ std::vector<std::array<uint32_t, 3>> class_step_costs(const MuscleClasses& class
 // (kDistanceUnits: a face step with beta = 0). A step from a voxel in bucket k lands in bucket k+1 or later,
 // so every voxel in the lowest non-empty bucket is final and the bucket can be settled in any order: the
 // result is exactly Dijkstra's, in O(1) per queue operation.
-std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p, size_t bone) {
+std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p, size_t bone, uint64_t within) {
   const TraversalGraph& g = *p.graph;
   if (bone >= p.class_costs.size() || bone >= p.sources.size())
     fail(ErrorKind::Internal, "anatomic distance: bone " + std::to_string(bone) + " of " +
@@ -71,6 +71,11 @@ std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& p, size_
   const bool sort_buckets = g.spec.count() >= p.sort_buckets_from_voxels;
   std::vector<uint32_t> current;
   for (uint64_t k = 0; queued > 0; ++k) {
+    if (within != kEveryVoxel && k * kDistanceUnits > within) {  // every voxel at most `within` away is settled
+      for (size_t u = 0; u < g.size(); ++u)
+        if (!settled[u]) dist[u] = kUnreached;
+      break;
+    }
     current.swap(bucket[k % nbuckets]);
     queued -= current.size();
     if (sort_buckets) std::sort(current.begin(), current.end());

@@ -57,6 +57,10 @@ struct DistanceProblem {
 // Dijkstra (bucket queue, exact) over the traversal graph for bone `bone` of the problem: per compact voxel,
 // the cheapest path length from any of its sources in fixed-point units, or kUnreached. Throws
 // aiw::Error(Bind) if a distance would overflow 32 bits, Error(Internal) for inconsistent inputs.
-std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& problem, size_t bone = 0);
+// With `within` (fixed-point units), the search stops once every voxel at most that far is settled; the voxels
+// farther away read kUnreached (the heat weights' completed rows, pipeline/heat_candidates.hpp).
+constexpr uint64_t kEveryVoxel = ~uint64_t(0);
+std::vector<uint32_t> anatomic_distance_dijkstra(const DistanceProblem& problem, size_t bone = 0,
+                                                 uint64_t within = kEveryVoxel);
 
 }  // namespace aiw

@@ -43,6 +43,11 @@ glm::dvec3 NearestSources::lookup(size_t v, uint32_t b) const {
   return k < 0 ? glm::dvec3(mesh_.positions[v]) : points_[b][size_t(k)];
 }
 
+double facing_cosine(const glm::dvec3& normal, const glm::dvec3& vertex, const glm::dvec3& source) {
+  const glm::dvec3 dir = vertex - source;
+  return glm::length(dir) > 0 ? glm::dot(glm::normalize(dir), normal) : 1.0;
+}
+
 std::vector<double> facing_distances(const TriMesh& mesh, const std::vector<double>& distances, NearestSources& sources,
                                      double facing) {
   const size_t nv = mesh.positions.size(), nb = sources.bones();
@@ -54,8 +59,7 @@ std::vector<double> facing_distances(const TriMesh& mesh, const std::vector<doub
     const double nearest = *std::min_element(row, row + nb);
     for (size_t b = 0; b < nb; ++b) {
       if (!std::isfinite(row[b]) || row[b] > nearest * reach) continue;
-      const glm::dvec3 dir = glm::dvec3(mesh.positions[v]) - sources.find(v, uint32_t(b));
-      const double cosine = glm::length(dir) > 0 ? glm::dot(glm::normalize(dir), normal[v]) : 1.0;
+      const double cosine = facing_cosine(normal[v], glm::dvec3(mesh.positions[v]), sources.find(v, uint32_t(b)));
       out[v * nb + b] = row[b] * 2.0 / (cosine + 1.0 + facing);
     }
   }

@@ -41,6 +41,10 @@ class NearestSources {
   int32_t search(size_t v, uint32_t b) const;
 };
 
+// The cosine of the facing rule: between the vertex's outward normal and the direction from the bone's nearest
+// source point to the vertex (1 where they coincide).
+double facing_cosine(const glm::dvec3& normal, const glm::dvec3& vertex, const glm::dvec3& source);
+
 // The selection distances s (row-major vertices x bones, as `distances`, +inf where the bone cannot be the
 // vertex's nearest: unreached, or farther than (2 + facing) / facing times the vertex's nearest distance, which
 // no cosine can make up for); the direction is taken from each bone's nearest source point.

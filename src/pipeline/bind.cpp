@@ -18,7 +18,8 @@ namespace {
 // The K whose labels the distance stage may keep (the pre-flight counts them): what --candidates chooses for
 // the group's joints, of which the weighted bones are a subset.
 int labels_k(const SkinGroup& group, const BindOptions& opt) {
-  return choose_candidates(opt.candidates, group.skeleton.joints.size(), opt.weights.max_influences, group.joint_sets)
+  return choose_candidates(opt.candidates, group.skeleton.joints.size(), opt.weights.max_influences, group.joint_sets,
+                           opt.weights.method == WeightMethod::Heat)
       .k;
 }
 
@@ -74,7 +75,7 @@ void bind_weights(const GltfDocument& doc, const SkinGroup& group, const Anatomy
   progress.stage(label + ": anatomic distance for " + std::to_string(s.bones.bones.size()) + " bones (" +
                  std::to_string(s.graph.graph.size()) + " voxels, " + std::to_string(opt.neighbors) + " neighbours)");
   s.distances = solve_skin_distances(group, s.welded, s.graph, s.bones, s.samples, anatomy, opt.neighbors,
-                                     opt.candidates, opt.weights.max_influences, backend, progress);
+                                     opt.candidates, opt.weights, backend, progress);
   progress.end();
 
   progress.stage(label + ": weights");

@@ -20,6 +20,7 @@
 #include "pipeline/chain_handover.hpp"
 #include "pipeline/chain_weights.hpp"
 #include "pipeline/end_blends.hpp"
+#include "pipeline/heat_candidates.hpp"
 #include "pipeline/sampling.hpp"
 #include "pipeline/sources.hpp"
 #include "rig/bind_pose.hpp"
@@ -223,12 +224,13 @@ VertexSamples sample_vertices(const VoxelGraph& vg, const WeldedSkin& welded, co
 
 SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
                                    const SkinBones& bones, const VertexSamples& samples, const Anatomy* anatomy,
-                                   int neighbors, int candidates, int max_influences, Backend& backend,
+                                   int neighbors, int candidates, const WeightOptions& weights, Backend& backend,
                                    Progress& progress) {
   DistanceProblem problem;
   problem.graph = &vg.graph;
   problem.neighbors = neighbors;
-  const CandidatesChoice choice = choose_candidates(candidates, bones.bones.size(), max_influences, group.joint_sets);
+  const CandidatesChoice choice = choose_candidates(candidates, bones.bones.size(), weights.max_influences,
+                                                    group.joint_sets, weights.method == WeightMethod::Heat);
   problem.candidates = choice.k;
   std::vector<std::string> bone_names;
   for (const auto& b : bones.bones) {
@@ -294,6 +296,48 @@ static void eq2_weights(const SkinGroup& group, const WeldedSkin& welded, const 
     out.end_blended = blend_two_at_chain_ends(out.weights, group.skeleton, bone_joints(skin_bones), rules.end_power);
 }
 
+// The heat weights (cpu/heat_weights.hpp), on the CPU for both paths (one sparse factorisation); with
+// --candidates K the rows are first completed where a bone beyond the K nearest could be chosen
+// (heat_candidates.hpp; the report's distance stats say how many vertices were searched).
+static void heat_branch(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
+                        const VertexSamples& samples, SkinDistances& distances, const SkinBones& skin_bones,
+                        const std::vector<double>& offsets, const WeightOptions& options, SkinWeights& out) {
+  const size_t bones = skin_bones.bones.size();
+  const GridSpec& grid = welded.grid;
+  HeatBones hb{{}, bone_points(skin_bones, vg, grid), {}};
+  for (const SolveBone& b : skin_bones.bones) hb.segments.push_back(b.segments);
+  if (options.chain_handover > 0) hb.links = hierarchy_links(group.skeleton, bone_joints(skin_bones));
+  NearestSources sources(welded.mesh, hb.points);
+  HeatRowsInput in;
+  in.problem = &distances.problem;
+  in.kth = &distances.solved.kth;
+  in.sample = &samples.sample;
+  in.offsets = &offsets;
+  in.mesh = &welded.mesh;
+  in.bones = &hb;
+  in.width = grid.width;
+  in.facing = options.facing;
+  in.handover = options.chain_handover;
+  in.tie = HeatConstants{}.tie;
+  in.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  if (!distances.solved.kth.empty()) {
+    const HeatRows hr = complete_heat_rows(in, sources, distances.solved.sampled);
+    distances.solved.stats["left_out"] = {{"vertices_searched", hr.searched}, {"voxels_settled", hr.settled}};
+  }
+  const std::vector<double> d = heat_distances(in, distances.solved.sampled);
+  const std::vector<double> selection =
+      heat_selection(welded.mesh, d, hb, sources, grid.width, options.facing, options.chain_handover);
+  std::optional<SegmentOcclusion> occlusion;
+  if (options.visibility) occlusion.emplace(welded.mesh);
+  const BoneVisible visible =
+      options.visibility ? bone_visibility(welded.mesh, vg.graph, sources, *occlusion) : BoneVisible{};
+  out.weights = heat_weights(welded.mesh, d, selection, int(bones), grid.width, options.max_influences, 0, visible);
+  if (out.weights.empty())
+    out.fallback =
+        "the heat weights' system could not be solved on this skin (degenerate triangles?); its "
+        "weights are Eq. 2's (as --weights eq2)";
+}
+
 SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& vg,
                          const VertexSamples& samples, SkinDistances& distances, const SkinBones& skin_bones,
                          const WeightOptions& options, const RigRules& rules, Backend& backend) {
@@ -307,24 +351,8 @@ SkinWeights skin_weights(const SkinGroup& group, const WeldedSkin& welded, const
       offsets[v] = glm::length(glm::dvec3(welded.mesh.positions[v]) - centre) / grid.width;
     }
   SkinWeights out;
-  if (options.method == WeightMethod::Heat) {  // on the CPU for both paths: one sparse factorisation
-    const std::vector<double> d = distances_from_fixed_point(distances.solved.sampled, offsets, int(bones));
-    HeatBones hb{{}, bone_points(skin_bones, vg, grid), {}};
-    for (const SolveBone& b : skin_bones.bones) hb.segments.push_back(b.segments);
-    if (options.chain_handover > 0) hb.links = hierarchy_links(group.skeleton, bone_joints(skin_bones));
-    NearestSources sources(welded.mesh, hb.points);
-    const std::vector<double> selection =
-        heat_selection(welded.mesh, d, hb, sources, grid.width, options.facing, options.chain_handover);
-    std::optional<SegmentOcclusion> occlusion;
-    if (options.visibility) occlusion.emplace(welded.mesh);
-    const BoneVisible visible =
-        options.visibility ? bone_visibility(welded.mesh, vg.graph, sources, *occlusion) : BoneVisible{};
-    out.weights = heat_weights(welded.mesh, d, selection, int(bones), grid.width, options.max_influences, 0, visible);
-    if (out.weights.empty())
-      out.fallback =
-          "the heat weights' system could not be solved on this skin (degenerate triangles?); its "
-          "weights are Eq. 2's (as --weights eq2)";
-  }
+  if (options.method == WeightMethod::Heat)
+    heat_branch(group, welded, vg, samples, distances, skin_bones, offsets, options, out);
   if (options.method != WeightMethod::Heat || out.weights.empty())
     eq2_weights(group, welded, samples, distances, skin_bones, offsets, options, rules, backend, out);
   out.per_bone_vertices.assign(bones, 0);

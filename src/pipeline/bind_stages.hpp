@@ -132,7 +132,7 @@ struct SkinDistances {
 };
 SkinDistances solve_skin_distances(const SkinGroup& group, const WeldedSkin& welded, const VoxelGraph& graph,
                                    const SkinBones& bones, const VertexSamples& samples, const Anatomy* anatomy,
-                                   int neighbors, int candidates, int max_influences, Backend& backend,
+                                   int neighbors, int candidates, const WeightOptions& weights, Backend& backend,
                                    Progress& progress);
 
 // "weights": per welded vertex, the heat weights or Eq. 2 (then rule chain-boundaries, pipeline/chain_weights.hpp:

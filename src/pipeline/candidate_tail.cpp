@@ -8,47 +8,10 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "cpu/nearest_bones.hpp"
+#include "cpu/reverse_search.hpp"
 
 namespace aiw {
 namespace {
-
-// Fixed-point units a path must cost per voxel width of straight-line length (candidate_tail.hpp).
-constexpr double kUnitsPerWidthAtLeast = double(kDistanceUnits) - 0.5;
-constexpr size_t kChunk = 64;  // source voxels per bounding box of the nearest-source search
-
-// A bone's source voxels in chunks of consecutive compact indices (bricks: compact order is brick order), each
-// with its bounding box, so that the nearest source to a point skips the chunks that cannot hold it.
-struct SourceChunks {
-  std::vector<glm::ivec3> coord;
-  std::vector<std::pair<glm::ivec3, glm::ivec3>> box;  // per chunk: min, max
-};
-
-SourceChunks source_chunks(const TraversalGraph& g, std::vector<uint32_t> src) {
-  std::sort(src.begin(), src.end());
-  SourceChunks out;
-  for (uint32_t s : src) out.coord.push_back(g.coord_of(s));
-  for (size_t i = 0; i < out.coord.size(); i += kChunk) {
-    glm::ivec3 lo = out.coord[i], hi = out.coord[i];
-    for (size_t j = i; j < std::min(out.coord.size(), i + kChunk); ++j)
-      lo = glm::min(lo, out.coord[j]), hi = glm::max(hi, out.coord[j]);
-    out.box.emplace_back(lo, hi);
-  }
-  return out;
-}
-
-// Squared straight-line distance (voxel widths) from c to the nearest source, or +inf without sources.
-double nearest_source_sq(const SourceChunks& s, const glm::ivec3& c) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < s.box.size(); ++k) {
-    const glm::dvec3 gap = glm::dvec3(glm::max(glm::ivec3(0), glm::max(s.box[k].first - c, c - s.box[k].second)));
-    if (glm::dot(gap, gap) >= best) continue;
-    for (size_t j = k * kChunk; j < std::min(s.coord.size(), (k + 1) * kChunk); ++j) {
-      const glm::dvec3 d = glm::dvec3(s.coord[j] - c);
-      best = std::min(best, glm::dot(d, d));
-    }
-  }
-  return best;
-}
 
 // One vertex: its row's weights and the left-out bones with a lower bound of their distance (units).
 struct VertexTail {
@@ -108,77 +71,6 @@ class Context {
   const LeftOutInput& in_;
   const DistanceProblem& p_;
   std::vector<SourceChunks> chunks_;
-};
-
-// A Dijkstra backwards from one voxel over one metric group's costs (candidate_tail.hpp): R(x) is the cost of
-// the cheapest path from x to the start, so a step from x back to its neighbour y costs entering x. Settled
-// one level (kDistanceUnits) at a time; every step costs at least one level, so after level L every voxel
-// with R < (L + 1) units is settled and final, and a bone's D_b is the least R of its source voxels settled in
-// the first level that holds one (a level's voxels come in any order).
-struct ReverseSearch {
-  const DistanceProblem& p;
-  const std::vector<std::array<uint32_t, 3>>& costs;
-  std::vector<std::pair<uint32_t, uint32_t>> sources;  // (voxel, bone) of the group's bones, sorted
-  std::vector<uint32_t> dist, touched, current;
-  std::vector<uint8_t> done;  // per voxel: bit 0 settled, bit 1 a source of the group's bones
-  std::vector<std::vector<uint32_t>> bucket;
-  size_t queued = 0;
-  uint64_t level = 0, settled = 0;
-
-  ReverseSearch(const DistanceProblem& problem, const std::vector<uint32_t>& group)
-      : p(problem), costs(problem.class_costs[group[0]]), dist(problem.graph->size(), kUnreached),
-        done(problem.graph->size(), 0) {
-    for (uint32_t b : group)
-      for (uint32_t s : p.sources[b]) sources.emplace_back(s, b);
-    std::sort(sources.begin(), sources.end());
-    for (const auto& [voxel, bone] : sources) done[voxel] = 2;
-    uint32_t max_cost = 0;
-    for (const auto& x : costs) max_cost = std::max({max_cost, x[0], x[1], x[2]});
-    bucket.resize(max_cost / kDistanceUnits + 2);
-  }
-
-  void offer(uint32_t w, uint64_t d) {
-    if (d >= dist[w]) return;
-    if (d >= kUnreached) fail(ErrorKind::Bind, "an anatomic distance overflowed the 32-bit fixed point");
-    if (dist[w] == kUnreached) touched.push_back(w);
-    dist[w] = uint32_t(d);
-    bucket[(d / kDistanceUnits) % bucket.size()].push_back(w);
-    ++queued;
-  }
-
-  void start(uint32_t v) {
-    for (uint32_t x : touched) dist[x] = kUnreached, done[x] &= 2;
-    for (auto& b : bucket) b.clear();
-    touched.clear();
-    queued = 0;
-    level = 0;
-    offer(v, 0);
-  }
-
-  // Settles level `level` and moves to the next; found(bone, D) for each source voxel settled there.
-  template <class Found>
-  void advance(Found found) {
-    const auto& offs = neighbor_offsets(p.neighbors);
-    int32_t nbr[26];
-    current.swap(bucket[level % bucket.size()]);
-    queued -= current.size();
-    for (uint32_t x : current) {
-      if (done[x] & 1 || dist[x] / kDistanceUnits != level) continue;
-      done[x] |= 1;
-      ++settled;
-      if (done[x] & 2) {  // a source voxel
-        const auto range = std::equal_range(sources.begin(), sources.end(), std::make_pair(x, 0u),
-                                            [](const auto& a, const auto& b) { return a.first < b.first; });
-        for (auto it = range.first; it != range.second; ++it) found(it->second, dist[x]);
-      }
-      p.graph->neighbors(x, p.neighbors, nbr);
-      for (size_t n = 0; n < offs.size(); ++n)
-        if (nbr[n] >= 0 && !(done[nbr[n]] & 1))
-          offer(uint32_t(nbr[n]), uint64_t(dist[x]) + costs[p.graph->muscle_class[x]][offs[n].kind]);
-    }
-    current.clear();
-    ++level;
-  }
 };
 
 }  // namespace

@@ -15,6 +15,10 @@ double segment_distance(const Segment& s, const glm::dvec3& p) {
   return glm::length(p - (s.a + t * d));
 }
 
+size_t nearest(const double* row, size_t nb) { return size_t(std::min_element(row, row + nb) - row); }
+
+}  // namespace
+
 double straight_distance(const HeatBones& bones, size_t b, const glm::dvec3& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Segment& s : bones.segments[b]) best = std::min(best, segment_distance(s, p));
@@ -23,14 +27,10 @@ double straight_distance(const HeatBones& bones, size_t b, const glm::dvec3& p) 
   return best;
 }
 
-std::vector<double> choice_rows(const TriMesh& mesh, const std::vector<double>& d, NearestSources& sources,
-                                double facing) {
-  return facing > 0 ? facing_distances(mesh, d, sources, facing) : d;
+std::vector<double> facing_or_plain(const TriMesh& mesh, const std::vector<double>& distances, NearestSources& sources,
+                                    double facing) {
+  return facing > 0 ? facing_distances(mesh, distances, sources, facing) : distances;
 }
-
-size_t nearest(const double* row, size_t nb) { return size_t(std::min_element(row, row + nb) - row); }
-
-}  // namespace
 
 std::vector<double> straight_distances(const TriMesh& mesh, const std::vector<double>& distances,
                                        const HeatBones& bones, double width) {
@@ -43,15 +43,21 @@ std::vector<double> straight_distances(const TriMesh& mesh, const std::vector<do
   return out;
 }
 
-std::vector<double> heat_selection(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
-                                   NearestSources& sources, double width, double facing, double handover) {
-  if (handover <= 0) return facing > 0 ? choice_rows(mesh, distances, sources, facing) : std::vector<double>{};
-  const size_t nv = mesh.positions.size(), nb = bones.points.size();
+std::vector<double> blend_distances(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
+                                    double width, double handover) {
   std::vector<double> blend = straight_distances(mesh, distances, bones, width);
   for (size_t i = 0; i < blend.size(); ++i)
     if (std::isfinite(blend[i])) blend[i] = handover * blend[i] + (1.0 - handover) * distances[i];
-  std::vector<double> rows = choice_rows(mesh, distances, sources, facing);
-  const std::vector<double> straight_rows = choice_rows(mesh, blend, sources, facing);
+  return blend;
+}
+
+std::vector<double> heat_selection(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
+                                   NearestSources& sources, double width, double facing, double handover) {
+  if (handover <= 0) return facing > 0 ? facing_distances(mesh, distances, sources, facing) : std::vector<double>{};
+  const size_t nv = mesh.positions.size(), nb = bones.points.size();
+  std::vector<double> rows = facing_or_plain(mesh, distances, sources, facing);
+  const std::vector<double> straight_rows =
+      facing_or_plain(mesh, blend_distances(mesh, distances, bones, width, handover), sources, facing);
   for (size_t v = 0; v < nv; ++v) {
     const int link = bones.links[nearest(&rows[v * nb], nb)][nearest(&straight_rows[v * nb], nb)];
     if (link < 0 || link > 1)

@@ -25,10 +25,22 @@ struct HeatBones {
   std::vector<std::vector<int>> links;          // per bone pair: link distance of their joints (-1: unconnected)
 };
 
+// The straight-line distance in the mesh's units from p to bone b's nearest segment point (or, for a bone
+// without segments, source voxel centre).
+double straight_distance(const HeatBones& bones, size_t b, const glm::dvec3& p);
+
 // Per vertex and bone (row-major, as `distances`): the straight-line distance in voxel widths from the vertex to
 // the bone's nearest segment point (or source voxel centre), +inf where `distances` is +inf.
 std::vector<double> straight_distances(const TriMesh& mesh, const std::vector<double>& distances,
                                        const HeatBones& bones, double width);
+
+// handover x straight_distances + (1 - handover) x distances: what the hand-over chooses by (before facing).
+std::vector<double> blend_distances(const TriMesh& mesh, const std::vector<double>& distances, const HeatBones& bones,
+                                    double width, double handover);
+
+// The facing distances of `distances` (cpu/facing.hpp), or `distances` themselves when facing is 0.
+std::vector<double> facing_or_plain(const TriMesh& mesh, const std::vector<double>& distances, NearestSources& sources,
+                                    double facing);
 
 // The selection rows for the heat weights: facing distances (facing > 0) of the voxel distances, rows replaced as
 // above when handover > 0. Empty when both are 0 (the heat weights then choose by the distances themselves).
