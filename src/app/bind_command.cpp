@@ -71,8 +71,8 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->check(CLI::Range(8, 2048));
   add_weight_options(b, cmd.options.weights);
   b->add_option("--candidates", cmd.options.candidates,
-                "solve only the K nearest bones of each voxel (exact, both paths); 0: every bone; auto: 8 from 56 "
-                "bones, else every bone. At least --max-influences")
+                "solve only the K nearest bones of each voxel (exact, both paths); 0: every bone; auto: with the "
+                "heat weights 4 from 16 bones, with Eq. 2 8 from 56 bones, else every bone. At least --max-influences")
       ->transform(CLI::Transformer(std::map<std::string, std::string>{{"auto", std::to_string(kCandidatesAuto)}}))
       ->type_name("auto|K")
       ->default_str("auto")

@@ -23,6 +23,16 @@ int labels_k(const SkinGroup& group, const BindOptions& opt) {
       .k;
 }
 
+// The crossover of --device auto on lavapipe (path_choice.hpp): the K-nearest one when the heat weights of
+// some skin will be solved from the K nearest bones (its joints are what --candidates decides by, as labels_k).
+int64_t lavapipe_crossover(const GltfDocument& doc, const BindOptions& opt) {
+  if (opt.weights.method != WeightMethod::Heat) return kLavapipeCrossoverVoxels;
+  for (const Skin& skin : doc.skins)
+    if (choose_candidates(opt.candidates, skin.joints.size(), opt.weights.max_influences, 1, true).k > 0)
+      return kLavapipeCrossoverVoxelsNearest;
+  return kLavapipeCrossoverVoxels;
+}
+
 std::string grid_size(const GridSpec& g) {
   return std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z);
 }
@@ -116,7 +126,8 @@ BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptio
                                " must be auto, 0 (every bone) or at least --max-influences (" +
                                std::to_string(opt.weights.max_influences) + ")");
   const int threads = opt.threads > 0 ? opt.threads : std::max(1, int(std::thread::hardware_concurrency()));
-  const PathChoice path = choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify);
+  const PathChoice path =
+      choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify, {}, lavapipe_crossover(doc, opt));
   progress.note("path: " + path.reason);
   const std::unique_ptr<Backend> backend = make_backend(path.gpu ? opt.gpu : nullptr, opt.verify, threads);
   BindResult result;

@@ -30,8 +30,8 @@ struct BindOptions {
   int threads = 0;               // 0: one per hardware thread
   VulkanContext* gpu = nullptr;  // the Vulkan device for the heavy stages; nullptr: the CPU reference
   bool verify = false;           // with gpu: also run the CPU reference and fail on any difference
-  // kCandidatesAuto (pipeline/candidates_choice.hpp: K = 8 from 56 bones), 0: every bone's field, K >=
-  // max_influences: the K nearest bones per voxel
+  // kCandidatesAuto (pipeline/candidates_choice.hpp: heat weights K = 4 from 16 bones, Eq. 2 K = 8 from 56), 0: every
+  // bone's field, K >= max_influences: the K nearest bones per voxel
   int candidates = kCandidatesAuto;
   bool auto_path = false;  // --device auto: with gpu, take the faster path (pipeline/path_choice.hpp)
 };

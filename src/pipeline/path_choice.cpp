@@ -36,7 +36,7 @@ std::string mvoxels(int64_t n) {
 }  // namespace
 
 PathChoice choose_path(const GltfDocument& doc, int resolution, const VulkanContext* device, bool forced,
-                       const std::string& cpu_only) {
+                       const std::string& cpu_only, int64_t crossover) {
   if (!device) return {false, "CPU reference (no Vulkan device, or --device cpu)"};
   const DeviceInfo& info = device->info();
   const std::string name = info.name + " (" + info.type + ")";
@@ -44,9 +44,10 @@ PathChoice choose_path(const GltfDocument& doc, int resolution, const VulkanCont
   if (!cpu_only.empty()) return {false, "CPU reference: " + cpu_only};
   if (info.type != "CPU") return {true, "Vulkan device " + name + ": a GPU"};
   const int64_t voxels = largest_grid_voxels(doc, resolution);
-  const std::string figures = "the grid has " + mvoxels(voxels) + " voxels, the crossover measured on lavapipe is " +
-                              mvoxels(kLavapipeCrossoverVoxels) + " (benchmarks/RESULTS.md)";
-  if (voxels >= kLavapipeCrossoverVoxels)
+  const std::string figures =
+      "the grid has " + mvoxels(voxels) + " voxels, the crossover measured on lavapipe is " + mvoxels(crossover) +
+      (crossover == kLavapipeCrossoverVoxelsNearest ? " for the K nearest bones" : "") + " (benchmarks/RESULTS.md)";
+  if (voxels >= crossover)
     return {true, "Vulkan device " + name + ", a CPU device: " + figures + "; --device cpu forces the CPU"};
   return {false, "CPU reference: the only Vulkan device, " + name + ", runs on the CPU and " + figures +
                      "; --device gpu forces it"};
