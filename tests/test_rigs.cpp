@@ -12,9 +12,11 @@
 #include "io/gltf_io.hpp"
 #include "pipeline/chain_weights.hpp"
 #include "pipeline/end_blends.hpp"
+#include "pipeline/path_choice.hpp"
 #include "pipeline/skin_groups.hpp"
 #include "rig/rig_rules.hpp"
 #include "test_characters.hpp"
+#include "test_gpu_context.hpp"
 #include "test_util.hpp"
 
 using namespace aiw;
@@ -375,4 +377,19 @@ TEST_CASE("rigs: a lower jaw behind an open mouth, which cannot see the head bon
   CHECK(with > without + 0.08);
   // the upper jaw sees the head bone and keeps it
   CHECK(mean_weight(seen, 0, "Head", [](const glm::vec3& p) { return p.z > 2.5f && p.y > 5.9f; }) > 0.95);
+}
+
+TEST_CASE("rigs: --device auto sizes the grid of skins bound together, not of an accessory's skin alone",
+          "[rigs][path][gpu]") {
+  VulkanContext* ctx = test::gpu_test_context();
+  if (!ctx) return;
+  REQUIRE(ctx->info().type == "CPU");  // the tests' device is lavapipe
+  // at 384 the helmet's own box would be a grid of 24 M voxels (past the 10 Mi crossover); bound together with
+  // the body, on the body's grid, it is 5 M: the CPU reference
+  test::TempDir dir("aiw-rigs");
+  helmet_character().write(dir / "helmet.gltf");
+  const GltfDocument helmet = load_gltf((dir / "helmet.gltf").string());
+  const PathChoice path = choose_path(helmet, 384, ctx, false);
+  CHECK_FALSE(path.gpu);
+  CHECK_THAT(path.reason, Catch::Contains("the grid has 5.2 M voxels"));
 }

@@ -4,18 +4,20 @@
 
 #include "core/error.hpp"
 #include "core/grid.hpp"
+#include "pipeline/skin_groups.hpp"
 #include "vk/vk_context.hpp"
 
 namespace aiw {
 namespace {
 
-// The most voxels of the grid of any skin at `resolution` (0 when no primitive is skinned).
+// The most voxels of the grid of any group of skins bound together (pipeline/skin_groups.hpp: one grid over
+// the skins of one skeleton) at `resolution` (0 when no primitive is skinned).
 int64_t largest_grid_voxels(const GltfDocument& doc, int resolution) {
   int64_t most = 0;
-  for (size_t s = 0; s < doc.skins.size(); ++s) {
+  for (const SkinGroup& group : group_skins(doc)) {
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const SkinnedPrimitive& p : doc.primitives) {
-      if (p.skin != int(s)) continue;
+      if (group.position_of(p.skin) < 0) continue;
       for (const auto& v : p.positions) lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
     }
     if (!(lo.x <= hi.x)) continue;
