@@ -10,6 +10,7 @@
 #include "cpu/weights.hpp"
 #include "pipeline/chain_handover.hpp"
 #include "pipeline/heat_candidates.hpp"
+#include "pipeline/sampling.hpp"
 #include "test_random_problem.hpp"
 
 using namespace aiw;
@@ -98,6 +99,9 @@ TEST_CASE("heat candidates: the K nearest, completed, choose the nearest bones e
     in.problem = &p;
     in.kth = &kth;
     in.sample = &sample;
+    uint32_t parts = 0;
+    const std::vector<uint32_t> component = connected_components(c.graph, p.neighbors, parts);
+    in.component = &component;
     in.offsets = &offsets;
     in.mesh = &mesh;
     in.bones = &hb;

@@ -214,11 +214,11 @@ SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const Vox
 
 VertexSamples sample_vertices(const VoxelGraph& vg, const WeldedSkin& welded, const SkinBones& bones, int neighbors) {
   VertexSamples out;
-  const std::vector<uint32_t> comp = connected_components(vg.graph, neighbors, out.components);
+  out.component = connected_components(vg.graph, neighbors, out.components);
   std::vector<bool> sourced(out.components, false);
   for (const auto& b : bones.bones)
-    for (uint32_t s : b.sources) sourced[comp[s]] = true;
-  out.sample = sample_voxels(vg.graph, welded.mesh.positions, comp, sourced, out.moved);
+    for (uint32_t s : b.sources) sourced[out.component[s]] = true;
+  out.sample = sample_voxels(vg.graph, welded.mesh.positions, out.component, sourced, out.moved);
   return out;
 }
 
@@ -312,6 +312,7 @@ static void heat_branch(const SkinGroup& group, const WeldedSkin& welded, const 
   in.problem = &distances.problem;
   in.kth = &distances.solved.kth;
   in.sample = &samples.sample;
+  in.component = &samples.component;
   in.offsets = &offsets;
   in.mesh = &welded.mesh;
   in.bones = &hb;

@@ -117,9 +117,10 @@ SkinBones skin_bones(const SkinGroup& group, const WeldedSkin& welded, const Vox
 
 // "sample voxels of the vertices".
 struct VertexSamples {
-  uint32_t components = 0;      // connected components of the graph
-  std::vector<int32_t> sample;  // per welded vertex: compact voxel, or -1
-  size_t moved = 0;             // vertices that read a voxel other than their own
+  uint32_t components = 0;          // connected components of the graph
+  std::vector<uint32_t> component;  // per compact voxel: its connected component (pipeline/sampling.hpp)
+  std::vector<int32_t> sample;      // per welded vertex: compact voxel, or -1
+  size_t moved = 0;                 // vertices that read a voxel other than their own
 };
 VertexSamples sample_vertices(const VoxelGraph& graph, const WeldedSkin& welded, const SkinBones& bones, int neighbors);
 

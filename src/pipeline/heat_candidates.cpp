@@ -9,7 +9,6 @@
 #include "core/parallel.hpp"
 #include "cpu/reverse_search.hpp"
 #include "cpu/weights.hpp"
-#include "pipeline/sampling.hpp"
 
 namespace aiw {
 namespace {
@@ -68,18 +67,20 @@ std::vector<std::vector<Open>> open_bones(const HeatRowsInput& in, const std::ve
       if (!std::isfinite(line)) continue;  // a bone without sources reaches nothing
       const double lower =
           std::max(double((*in.kth)[v]), std::floor(line * kUnitsPerWidthAtLeast)) / kDistanceUnits + off;
-      // selection distance per unit distance: 2 / (cos + 1 + facing) with the bone's own cosine, 1 without facing
+      const double straight = rc.blend.empty() ? 0 : straight_distance(*in.bones, b, pos) / in.width;
+      // the largest distance at which b could be chosen, given its selection distance per unit distance: 2 / (cos
+      // + 1 + facing), or 1 without facing; it falls as `per` grows
+      auto limit_at = [&](double per) {
+        const double limit = std::min(chosen_f / per, nearest * reach * (1 + kMargin));
+        if (rc.blend.empty()) return limit;
+        if (in.handover >= 1) return straight * per <= chosen_h ? kInf : limit;
+        return std::max(limit, (chosen_h / per - in.handover * straight) / (1 - in.handover));
+      };
+      if (in.facing > 0 && lower > limit_at(2.0 / (2.0 + in.facing))) continue;  // not even at the best cosine
       const double per =
           in.facing > 0 ? 2.0 / (facing_cosine(normal[v], pos, sources.find(v, uint32_t(b))) + 1.0 + in.facing) : 1.0;
-      double limit = std::min(chosen_f / per, nearest * reach * (1 + kMargin));
-      if (!rc.blend.empty()) {
-        const double straight = straight_distance(*in.bones, b, pos) / in.width;
-        if (in.handover >= 1)
-          limit = straight * per <= chosen_h ? kInf : limit;
-        else
-          limit = std::max(limit, (chosen_h / per - in.handover * straight) / (1 - in.handover));
-      }
-      if (lower <= limit) out[v].push_back({uint32_t(b), (limit - off) * kDistanceUnits});
+      if (const double limit = limit_at(per); lower <= limit)
+        out[v].push_back({uint32_t(b), (limit - off) * kDistanceUnits});
     }
   }
   return out;
@@ -121,8 +122,8 @@ std::vector<double> heat_distances(const HeatRowsInput& in, const std::vector<ui
   const size_t nb = p.bones(), nv = in.offsets->size();
   std::vector<double> d = distances_from_fixed_point(sampled, *in.offsets, int(nb));
   if (in.kth->empty()) return d;
-  uint32_t parts = 0;
-  const std::vector<uint32_t> part = connected_components(*p.graph, p.neighbors, parts);
+  const std::vector<uint32_t>& part = *in.component;
+  const uint32_t parts = part.empty() ? 0 : *std::max_element(part.begin(), part.end()) + 1;
   std::vector<std::vector<char>> reaches(nb, std::vector<char>(parts, 0));  // [bone][part]
   for (size_t b = 0; b < nb; ++b)
     for (uint32_t s : p.sources[b]) reaches[b][part[s]] = 1;

@@ -29,15 +29,16 @@
 namespace aiw {
 
 struct HeatRowsInput {
-  const DistanceProblem* problem = nullptr;      // the bones solved (graph, neighbours, costs, sources)
-  const std::vector<uint32_t>* kth = nullptr;    // per vertex (SolveOutput::kth)
-  const std::vector<int32_t>* sample = nullptr;  // per vertex: its sample voxel (compact), or -1
-  const std::vector<double>* offsets = nullptr;  // per vertex: voxel widths from its sample voxel's centre
-  const TriMesh* mesh = nullptr;                 // the welded skin (the grid's units)
-  const HeatBones* bones = nullptr;              // segments, source points and links of the bones solved
-  double width = 1;                              // voxel width, the mesh's units
-  double facing = 1, handover = 0, tie = 1e-4;   // as the heat weights choose (cpu/heat_weights.hpp)
-  int threads = 1;                               // workers for the bones' searches
+  const DistanceProblem* problem = nullptr;          // the bones solved (graph, neighbours, costs, sources)
+  const std::vector<uint32_t>* kth = nullptr;        // per vertex (SolveOutput::kth)
+  const std::vector<int32_t>* sample = nullptr;      // per vertex: its sample voxel (compact), or -1
+  const std::vector<uint32_t>* component = nullptr;  // per compact voxel: its connected part of the grid
+  const std::vector<double>* offsets = nullptr;      // per vertex: voxel widths from its sample voxel's centre
+  const TriMesh* mesh = nullptr;                     // the welded skin (the grid's units)
+  const HeatBones* bones = nullptr;                  // segments, source points and links of the bones solved
+  double width = 1;                                  // voxel width, the mesh's units
+  double facing = 1, handover = 0, tie = 1e-4;       // as the heat weights choose (cpu/heat_weights.hpp)
+  int threads = 1;                                   // workers for the bones' searches
 };
 
 struct HeatRows {
