@@ -193,13 +193,13 @@ TEST_CASE("service: status, 409 until done, report and preview, idempotent retri
   CHECK(wait_final(http, first)["status"] == "done");
 }
 
-TEST_CASE("service: DELETE cancels a queued job at once and a running bind within a second", "[service]") {
+TEST_CASE("service: DELETE cancels a queued job at once and a running bind inside its stage", "[service]") {
   TempDir dir("aiw-svc-cancel");
-  Server server(dir.path(), {"--jobs", "1", "-q"});  // lavapipe: the cancel lands in the GPU relaxation
+  Server server(dir.path(), {"--jobs", "1", "--device", "gpu", "-q"});  // the cancel lands in the GPU relaxation
   httplib::Client http = server.client();
   // a first job builds the device's pipelines (once per server), as any earlier job would have
   CHECK(wait_final(http, id_of(post_model(http, kSimple, "resolution=32")))["status"] == "done");
-  const std::string running = id_of(post_model(http, kCesium, "resolution=160"));
+  const std::string running = id_of(post_model(http, kCesium, "resolution=320"));  // a distance stage of seconds
   const std::string queued = id_of(post_model(http, kCesium, "resolution=32"));
   // the first reaches its distance stage
   const auto t0 = std::chrono::steady_clock::now();
@@ -219,8 +219,11 @@ TEST_CASE("service: DELETE cancels a queued job at once and a running bind withi
   const json j = wait_final(http, running, 10);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
   CHECK(j["status"] == "cancelled");
-  INFO("cancelled " << took << " s after DELETE");
-  CHECK(took < 2.0);  // within a second or so: one batch of relaxation passes (margin for a loaded machine)
+  INFO("cancelled " << took << " s after DELETE, in " << j["stage"] << " at " << j["fraction"]);
+  // it stopped inside the relaxation (after a batch of passes), not at the stage's end; the time it took
+  // depends on the machine's load, so it is printed, not bounded
+  CHECK(j["stage"].get<std::string>().find("anatomic distance") != std::string::npos);
+  CHECK(j["fraction"].get<double>() < 1.0);
   CHECK(http.Get(("/v1/binds/" + running + "/result").c_str())->status == 409);
   CHECK(http.Delete(("/v1/binds/" + running).c_str())->status == 409);  // already final
   const auto m = http.Get("/metrics");

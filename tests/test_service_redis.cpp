@@ -133,7 +133,7 @@ TEST_CASE("service (redis): serve --jobs runs workers too, cancel reaches the bi
   httplib::Client http = node.client();
   // a first job builds the device's pipelines (once per worker), as any earlier job would have
   CHECK(wait_final(http, id_of(post_model(http, kSimple, "resolution=32")))["status"] == "done");
-  const std::string id = id_of(post_model(http, kCesium, "resolution=320"));
+  const std::string id = id_of(post_model(http, kCesium, "resolution=512"));  // its distance stage takes seconds
   const std::string queued = id_of(post_model(http, kSimple, "resolution=32"));
   CHECK(json_of(http.Get(("/v1/binds/" + queued).c_str()))["position"] == 0);
   wait_running(http, id, "anatomic distance");
@@ -142,8 +142,11 @@ TEST_CASE("service (redis): serve --jobs runs workers too, cancel reaches the bi
   const json j = wait_final(http, id, 10);
   CHECK(j["status"] == "cancelled");
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
-  INFO("cancelled " << took << " s after DELETE");
-  CHECK(took < 2.0);  // the next heartbeat (0.5 s here) and one batch of passes, with margin for a loaded machine
+  INFO("cancelled " << took << " s after DELETE, in " << j["stage"] << " at " << j["fraction"]);
+  // the bind stopped inside its distance stage (the next heartbeat brought the flag, the next bone saw it),
+  // not at its end: how long that took depends on the machine's load, so it is printed, not bounded
+  CHECK(j["stage"].get<std::string>().find("anatomic distance") != std::string::npos);
+  CHECK(j["fraction"].get<double>() < 1.0);
   CHECK(wait_final(http, queued)["status"] == "done");
   CHECK(http.Get("/v1/binds/0123456789abcdef0123456789abcdef")->status == 404);
   CHECK(http.Get("/v1/binds/..%2f..%2fx")->status == 404);

@@ -255,8 +255,7 @@ void LocalBackend::finish(const std::string& id, const BindJobResult& result) {
     save(r);
     return;
   }
-  r.finished = unix_now();
-  r.stage.clear();
+  r.finished = unix_now();  // a job that did not finish keeps the stage and fraction it stopped at
   r.warnings = result.warnings;
   r.bind_seconds = result.seconds;
   if (!result.error) {
@@ -267,6 +266,7 @@ void LocalBackend::finish(const std::string& id, const BindJobResult& result) {
         store_.save_outputs(id, result.glb, report, result.preview_png);
       }
       r.state = JobState::Done;
+      r.stage.clear();
       r.fraction = 1;
       r.result_bytes = result.glb.size();
       r.has_preview = !result.preview_png.empty();

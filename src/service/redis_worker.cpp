@@ -68,6 +68,12 @@ struct Shared {
   bool done = false;
 };
 
+// Where a bind that did not finish stopped: the stage and its fraction, kept in the job's record.
+struct StoppedAt {
+  std::string stage;
+  double fraction = 0;
+};
+
 class Worker {
  public:
   Worker(const RedisConfig& c, std::string name, VulkanContext* gpu, std::atomic<bool>& stopping,
@@ -198,6 +204,7 @@ class Worker {
       result.error = BindJobError{ErrorKind::Internal, ex.what(), true};
     }
     stop_heartbeat(shared, heartbeat);
+    const StoppedAt at{shared.stage, shared.fraction};
     const bool cancelled = result.error && result.error->kind == ErrorKind::Cancelled;
     if (cancelled && stopping && !timed_out) return requeue(e);
     if (cancelled && timed_out)
@@ -206,13 +213,13 @@ class Worker {
                                "the bind ran longer than the worker's job timeout (" +
                                    std::to_string(int(config.job_timeout_s)) + " s); lower the resolution",
                                int(ErrorKind::Cancelled)},
-                    "failed");
-    if (cancelled) return finish(e, result, std::nullopt, "cancelled");
+                    "failed", at);
+    if (cancelled) return finish(e, result, std::nullopt, "cancelled", at);
     if (result.error)
       return finish(
           e, result,
           failure_of(result.error->kind, (result.error->unexpected ? "internal error: " : "") + result.error->message),
-          "failed");
+          "failed", at);
     if (result.glb.size() + result.preview_png.size() > config.max_result_bytes)
       return finish(e, result,
                     JobFailure{"output",
@@ -273,9 +280,10 @@ class Worker {
     log("stopping: job " + e.job_id + " queued again");
   }
 
-  // Outputs first (with the TTL), then the final state, then the acknowledgement.
+  // Outputs first (with the TTL), then the final state, then the acknowledgement. A job that did not
+  // finish keeps the stage and fraction it stopped at.
   void finish(const Entry& e, const BindJobResult& result, const std::optional<JobFailure>& failure,
-              const std::string& state) {
+              const std::string& state, const StoppedAt& at = {}) {
     const std::string id = e.job_id, t = ttl(config.result_ttl_s);
     nlohmann::json outcome = {{"warnings", result.warnings},
                               {"bind_seconds", result.seconds},
@@ -290,7 +298,8 @@ class Worker {
         redis.command({"SET", keys::output(id, Artifact::Preview), result.preview_png, "EX", t});
     }
     redis.command({"HSET", keys::job(id), "state", state, "finished", std::to_string(unix_now()), "outcome",
-                   outcome.dump(), "stage", "", "fraction", state == "done" ? "1" : "0"});
+                   outcome.dump(), "stage", state == "done" ? "" : at.stage, "fraction",
+                   state == "done" ? "1" : std::to_string(at.fraction)});
     redis.command({"HINCRBY", keys::job(id), "completions", "1"});
     redis.command({"EXPIRE", keys::job(id), t});
     if (state == "done") {  // the upload stays as long as its result: the web page shows and compares both

@@ -47,6 +47,7 @@ function describeStage(s) {
     const total = s.timings && (s.timings.bind_seconds ?? s.timings.running_seconds);
     return total !== undefined ? `bound in ${Number(total).toFixed(1)} s` : 'bound';
   }
+  if (s.stage) return `${s.status} during ${s.stage}${s.fraction > 0 ? ` at ${Math.round(100 * s.fraction)}%` : ''}`;
   return s.status;
 }
 
