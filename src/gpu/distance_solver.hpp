@@ -87,8 +87,10 @@ struct Solver {
   // compares with (empty: its own index).
   const Buffer *kth_d = nullptr, *kth_b = nullptr;
   std::vector<uint32_t> bone_ids;
-  const ComputePipeline* relax_pruned = nullptr;
-  const ComputePipeline *relax = nullptr, *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
+  // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
+  std::vector<uint32_t> first_entries;
+  const ComputePipeline *relax_plain = nullptr, *relax_pruned = nullptr;  // made on first use (relax())
+  const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
   Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds;
 
   Solver(VulkanContext& c, const DistanceProblem& p, GpuDistanceStats& st, const GpuDistanceOptions& opt)
@@ -99,14 +101,11 @@ struct Solver {
         after_batch(opt.after_batch), layout(make_brick_layout(*p.graph)) {
     check_inputs(p, layout.classes);
     const std::vector<uint32_t> spec = {uint32_t(neighbors)};  // NEIGHBORS
-    relax = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush), spec);
     mark = &ctx.pipeline(shaders::anatomic_distance_mark(), 7, sizeof(PassPush), spec);
     finalize = &ctx.pipeline(shaders::anatomic_distance_finalize(), 1, sizeof(FinalizePush));
     init = &ctx.pipeline(shaders::anatomic_distance_init(), 2, sizeof(InitPush));
     seed = &ctx.pipeline(shaders::anatomic_distance_seed(), 2, sizeof(SeedPush));
-    if (relax->invocations_per_group() != kEntriesPerGroup || mark->invocations_per_group() != kEntriesPerGroup)
-      fail(ErrorKind::Internal,
-           "anatomic_distance_relax.comp and anatomic_distance_gpu.cpp disagree on the workgroup size");
+    check_group_size(*mark);
 
     stride = uint64_t(layout.bricks) * kBrickVoxels;
     const uint64_t range = ctx.info().max_storage_buffer_range;
@@ -138,12 +137,23 @@ struct Solver {
                   "distance fields of " + std::to_string(group_size) + " bones");
   }
 
-  // The relaxation kernel with pruning (specialization constant PRUNE), made on first use.
-  const ComputePipeline* pruned_relax() {
-    if (!relax_pruned)
-      relax_pruned = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush),
-                                   std::vector<uint32_t>{uint32_t(neighbors), 1u});
-    return relax_pruned;
+  static void check_group_size(const ComputePipeline& p) {
+    if (p.invocations_per_group() != kEntriesPerGroup)
+      fail(ErrorKind::Internal, "the relaxation shaders and anatomic_distance_gpu.cpp disagree on the workgroup size");
+  }
+
+  // The relaxation kernel, with pruning (specialization constant PRUNE) when there are K-th labels to
+  // prune against, made on first use: each variant costs a compilation (about 0.3 s on lavapipe), and a
+  // solve uses only one.
+  const ComputePipeline& relax() {
+    const ComputePipeline*& p = kth_d ? relax_pruned : relax_plain;
+    if (!p) {
+      std::vector<uint32_t> spec = {uint32_t(neighbors)};
+      if (kth_d) spec.push_back(1u);
+      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush), spec);
+      check_group_size(*p);
+    }
+    return *p;
   }
 
   uint32_t* control_words() const { return static_cast<uint32_t*>(control.mapped()); }
@@ -192,6 +202,7 @@ struct Solver {
     }
     if (!initial.empty()) lists.upload(initial);
     n0 = uint32_t(initial.size());
+    first_entries = std::move(initial);
     return seed_index.size();
   }
 
@@ -242,7 +253,7 @@ struct Solver {
         const BufferRange field(dist, 0, dist_bytes);
         const Buffer& kd = kth_d ? *kth_d : slot_class;  // unread without pruning
         const Buffer& kb = kth_b ? *kth_b : slot_class;
-        rec.dispatch_indirect(kth_d ? *pruned_relax() : *relax,
+        rec.dispatch_indirect(relax(),
                               {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kd, kb},
                               push, control, args);
         rec.barrier();

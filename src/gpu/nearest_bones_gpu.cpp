@@ -2,6 +2,7 @@
 // (nearest_bones_gpu.hpp).
 #include "gpu/nearest_bones_gpu.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "cpu/nearest_bones_pruned.hpp"
@@ -11,7 +12,7 @@ namespace aiw {
 namespace {
 
 struct MergePush {
-  uint32_t count, bones, stride, k;
+  uint32_t count, bones, stride, k, first, offset, len;
 };
 struct RowSamplePush {
   uint32_t count, k, first, voxels;
@@ -63,7 +64,7 @@ struct NearestSolver {
   uint64_t voxels;
   const ComputePipeline* merge;
   uint64_t chunk;  // compact voxels per binding of the rows (chunk_voxels)
-  Buffer row_d, row_b, kth_d, kth_b, slots, ids;
+  Buffer row_d, row_b, kth_d, kth_b, slots, ids, merged;
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
@@ -72,13 +73,14 @@ struct NearestSolver {
     const uint64_t row_bytes = voxels * k * 4;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 7, sizeof(MergePush));
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 8, sizeof(MergePush));
     row_d = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: distances");
     row_b = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: bones");
     kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
     kth_b = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: bone");
     slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
     slots.upload(solver.layout.slot_of_compact);
+    merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
     solver.kth_d = &kth_d;
@@ -95,6 +97,52 @@ struct NearestSolver {
     return o;
   }
 
+  // The compact voxels of the bricks that the last group's passes wrote (a bone's sources' bricks and
+  // their neighbours, and every brick a pass listed: its stamp is set), ascending, and where each chunk's
+  // part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by the group: the passes
+  // write only the bricks they list, and everything else is still FAR. Compact voxels are numbered brick
+  // by brick in slot order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
+  std::vector<uint32_t> reached_voxels(uint32_t count, std::vector<uint32_t>& starts) const {
+    const uint32_t nbricks = solver.layout.bricks;
+    const std::vector<uint32_t> stamp = solver.stamps.download_vector<uint32_t>(uint64_t(count) * nbricks);
+    std::vector<uint8_t> brick(nbricks, 0);
+    for (uint32_t e = 0; e < stamp.size(); ++e)
+      if (stamp[e] != 0) brick[e % nbricks] = 1;
+    for (uint32_t e : solver.first_entries) brick[e % nbricks] = 1;
+    const std::vector<int32_t>& compact_of_slot = solver.graph.compact_of_slot;
+    std::vector<uint32_t> out;
+    out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels);
+    for (uint32_t b = 0; b < nbricks; ++b)
+      if (brick[b])
+        for (uint64_t s = uint64_t(b) * kBrickVoxels; s < uint64_t(b + 1) * kBrickVoxels; ++s)
+          if (compact_of_slot[s] >= 0) out.push_back(uint32_t(compact_of_slot[s]));
+    const size_t chunks = size_t((voxels + chunk - 1) / chunk);
+    starts.assign(chunks + 1, 0);
+    for (uint32_t v : out) ++starts[v / chunk + 1];
+    for (size_t c = 0; c < chunks; ++c) starts[c + 1] += starts[c];
+    return out;
+  }
+
+  // Adds the group's fields at the voxels it reached to the rows (shaders/nearest_bones_merge.comp).
+  void merge_group(size_t f, uint32_t count) {
+    std::vector<uint32_t> starts;
+    const std::vector<uint32_t> reached = reached_voxels(count, starts);
+    if (reached.empty()) return;
+    merged.upload(reached);
+    ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
+    CommandRecorder rec(ctx);
+    for (size_t c = 0; c + 1 < starts.size(); ++c) {
+      const uint32_t n = starts[c + 1] - starts[c];
+      if (n == 0) continue;
+      const uint64_t first = uint64_t(c) * chunk, len = std::min(chunk, voxels - first);
+      rec.dispatch(*merge,
+                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids,
+                    rows(row_d, first, len), rows(row_b, first, len), kth_d, kth_b},
+                   MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
+    }
+    rec.submit_and_wait();
+  }
+
   // Solves reordered bones [first, end) (one metric) into the rows, from empty rows.
   void solve_metric(size_t first, size_t end) {
     {
@@ -108,17 +156,7 @@ struct NearestSolver {
     for (size_t f = first; f < end; f += solver.group_size) {
       const uint32_t count = uint32_t(std::min<size_t>(solver.group_size, end - f));
       solver.solve_group(f, count);
-      ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
-      CommandRecorder rec(ctx);
-      for (uint64_t first = 0; first < voxels; first += chunk) {
-        const uint64_t n = std::min(chunk, voxels - first);
-        rec.dispatch(
-            *merge,
-            {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), BufferRange(slots, first * 4, n * 4),
-             ids, rows(row_d, first, n), rows(row_b, first, n), kth_d, kth_b},
-            MergePush{uint32_t(n), count, uint32_t(solver.stride), k}, n);
-      }
-      rec.submit_and_wait();
+      merge_group(f, count);
     }
   }
 };
