@@ -34,7 +34,7 @@ TEST_CASE("gpu nearest bones: equal the CPU reference on random grids, one or se
     if (c.graph.size() < 2) continue;
     const int neighbors = trial % 3 == 2 ? 6 : 26;
     DistanceProblem p = test::random_problem(rng, c, neighbors, 5 + trial % 11, 1 + trial % 3);
-    for (int k : {1, 3, 4}) {
+    for (int k : {1, 3, 4, 8, 9}) {  // 8: the most the merge keeps in registers; 9: the row in memory
       p.candidates = k;
       INFO("trial " << trial << " neighbors " << neighbors << " bones " << p.bones() << " k " << k);
       GpuDistanceOptions opt;

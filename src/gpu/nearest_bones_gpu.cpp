@@ -11,6 +11,8 @@
 namespace aiw {
 namespace {
 
+constexpr uint32_t kMergeRowInRegisters = 8;  // ROW_MAX of nearest_bones_merge.comp
+
 struct MergePush {
   uint32_t count, bones, stride, k, first, offset, len;
 };
@@ -73,7 +75,8 @@ struct NearestSolver {
     const uint64_t row_bytes = voxels * k * 4;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 8, sizeof(MergePush));
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 8, sizeof(MergePush),
+                          {k <= kMergeRowInRegisters ? k : 0u});  // ROW
     row_d = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: distances");
     row_b = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: bones");
     kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
