@@ -1,8 +1,9 @@
 # The before/after table of RESULTS.md section 16 from the aiw_bench JSON files of this folder.
 import json
+import os
 def load(f):
     out = {}
-    for row in json.load(open(f))['rows']:
+    for row in json.load(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), f)))['rows']:
         st = row['stages']['anatomic distance']
         out[(row['model'], row['resolution'])] = (st['median_s'], st['device_ms'], row['bind_total']['median_s'])
     return out
