@@ -41,12 +41,13 @@ TEST_CASE("path choice: on a CPU Vulkan device auto takes the CPU below the cros
   const PathChoice cpu_only = choose_path(cesium(), 2048, ctx, false, "an option runs on the CPU only");
   CHECK_FALSE(cpu_only.gpu);
   CHECK(cpu_only.reason.find("an option runs on the CPU only") != std::string::npos);
-  // the heat weights from the K nearest bones: the CPU up to the larger crossover (CesiumMan at 512: 22 M voxels)
-  CHECK(choose_path(cesium(), 512, ctx, false).gpu);
-  const PathChoice nearest = choose_path(cesium(), 512, ctx, false, {}, kLavapipeCrossoverVoxelsNearest);
+  // the heat weights from the K nearest bones: the CPU up to the larger crossover (CesiumMan at 420: 11.8 M voxels)
+  CHECK(choose_path(cesium(), 420, ctx, false).gpu);
+  const PathChoice nearest = choose_path(cesium(), 420, ctx, false, {}, kLavapipeCrossoverVoxelsNearest);
+  INFO(nearest.reason);
   CHECK_FALSE(nearest.gpu);
-  CHECK(nearest.reason.find("64.0 M for the K nearest bones") != std::string::npos);
-  CHECK(choose_path(cesium(), 1024, ctx, false, {}, kLavapipeCrossoverVoxelsNearest).gpu);  // 174 M voxels
+  CHECK(nearest.reason.find("16.0 M for the K nearest bones") != std::string::npos);
+  CHECK(choose_path(cesium(), 512, ctx, false, {}, kLavapipeCrossoverVoxelsNearest).gpu);  // 22 M voxels
   // and a bind takes that crossover when its heat weights use the K nearest (CesiumMan: 19 joints, K = 4)
   BindOptions opt;
   opt.resolution = 48;

@@ -10,7 +10,7 @@
 //     stage solves every bone's field, kLavapipeCrossoverVoxelsNearest when it solves the K nearest bones for the heat
 //     weights (the CPU's pruned Dijkstra gains more from K than the relaxation does). The figures are the crossovers
 //     aiw_bench measured on the 2-core developer machine (benchmarks/RESULTS.md, "Which path --device auto takes" and
-//     section 15).
+//     sections 15 and 16).
 // Both paths give byte-identical outputs, so the choice changes only the time.
 #pragma once
 #include <cstdint>
@@ -25,7 +25,7 @@ class VulkanContext;
 // Grid voxels (dims.x * dims.y * dims.z of the largest grid of skins bound together) from which a CPU Vulkan device
 // (lavapipe) binds faster than the CPU reference on the developer machine: benchmarks/RESULTS.md.
 constexpr int64_t kLavapipeCrossoverVoxels = int64_t(10) << 20;
-constexpr int64_t kLavapipeCrossoverVoxelsNearest = int64_t(64) << 20;  // heat weights from the K nearest
+constexpr int64_t kLavapipeCrossoverVoxelsNearest = int64_t(16) << 20;  // heat weights from the K nearest
 
 struct PathChoice {
   bool gpu = false;    // run the stages on the Vulkan device
