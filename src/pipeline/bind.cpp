@@ -24,12 +24,11 @@ int labels_k(const SkinGroup& group, const BindOptions& opt) {
 }
 
 // The crossover of --device auto on lavapipe (path_choice.hpp): the K-nearest one when the heat weights of
-// some skin will be solved from the K nearest bones (its joints are what --candidates decides by, as labels_k).
+// some group of skins will be solved from the K nearest bones (labels_k, as the bind decides it).
 int64_t lavapipe_crossover(const GltfDocument& doc, const BindOptions& opt) {
   if (opt.weights.method != WeightMethod::Heat) return kLavapipeCrossoverVoxels;
-  for (const Skin& skin : doc.skins)
-    if (choose_candidates(opt.candidates, skin.joints.size(), opt.weights.max_influences, 1, true).k > 0)
-      return kLavapipeCrossoverVoxelsNearest;
+  for (const SkinGroup& group : group_skins(doc))
+    if (labels_k(group, opt) > 0) return kLavapipeCrossoverVoxelsNearest;
   return kLavapipeCrossoverVoxels;
 }
 
