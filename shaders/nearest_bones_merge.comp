@@ -3,8 +3,8 @@
 // voxel (the host lists the voxels of the bricks the group's passes wrote; all others are still FAR): each
 // bone of the group that reached the voxel (a value below FAR: the length of a real path) offers
 // (distance, bone id); the row keeps the K smallest in (distance, bone) order, sorted, UNREACHED /
-// NO_LABEL in empty slots, and the voxel's K-th best is copied to kth_d / kth_b at its slot for the next
-// groups' pruning. The host binds the rows one chunk of voxels at a time (so they need not fit one
+// NO_LABEL in empty slots, and the voxel's K-th best is copied to kth at its slot for the next groups'
+// pruning (the register path writes it only when the row changed; it starts as the empty row's). The host binds the rows one chunk of voxels at a time (so they need not fit one
 // binding) and lists each chunk's voxels apart: v - pc.first is the voxel's row within the chunk.
 //
 // With ROW (a specialization constant: K when it is at most ROW_MAX, else 0) the row is kept in
@@ -26,10 +26,8 @@ layout(std430, binding = 0) readonly buffer Dist { uint dist[]; };     // [bone]
 layout(std430, binding = 1) readonly buffer Slots { uint slot_of[]; };   // [compact voxel]
 layout(std430, binding = 2) readonly buffer Reached { uint voxel[]; };   // compact voxels, chunk by chunk
 layout(std430, binding = 3) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
-layout(std430, binding = 4) buffer RowD { uint row_d[]; };               // [(v - first) * k + i]
-layout(std430, binding = 5) buffer RowB { uint row_b[]; };
-layout(std430, binding = 6) writeonly buffer KthD { uint kth_d[]; };  // [slot]
-layout(std430, binding = 7) writeonly buffer KthB { uint kth_b[]; };
+layout(std430, binding = 4) buffer Rows { uvec2 rows[]; };           // [(v - first) * k + i]: (distance, bone)
+layout(std430, binding = 5) writeonly buffer Kth { uvec2 kth[]; };  // [slot]: (distance, bone)
 layout(push_constant) uniform Push {
   uint count;   // listed voxels of this chunk
   uint bones;   // bones in this group
@@ -43,29 +41,36 @@ layout(push_constant) uniform Push {
 // (d, b) strictly before (e, c) in (distance, bone) order.
 bool before(uint d, uint b, uint e, uint c) { return d < e || (d == e && b < c); }
 
-// The row in registers (ROW > 0): K = ROW labels.
+// The row in registers (ROW > 0): K = ROW labels. Branch-free (selects, no branch per slot): on lavapipe
+// each branch in the unrolled insertion splits the code into blocks run under masks, about twice as slow.
 void merge_in_registers(uint slot, uint row) {
   uint rd[ROW_MAX], rb[ROW_MAX];
   [[unroll]] for (uint j = 0; j < ROW_MAX; ++j)
-    if (j < ROW) rd[j] = row_d[row + j], rb[j] = row_b[row + j];
+    if (j < ROW) {
+      const uvec2 l = rows[row + j];
+      rd[j] = l.x, rb[j] = l.y;
+    }
   bool changed = false;
   for (uint b = 0; b < pc.bones; ++b) {
     uint d = dist[b * pc.stride + slot], id = bone_id[b];
-    if (d >= FAR || !before(d, id, rd[ROW - 1], rb[ROW - 1])) continue;
-    changed = true;
-    [[unroll]] for (uint j = 0; j < ROW_MAX; ++j)  // the offer moves up to its place, the rest one down
-      if (j < ROW && before(d, id, rd[j], rb[j])) {
-        const uint td = rd[j], tb = rb[j];
-        rd[j] = d, rb[j] = id;
-        d = td, id = tb;
-      }
+    const bool enters = d < FAR && before(d, id, rd[ROW - 1], rb[ROW - 1]);
+    changed = changed || enters;
+    d = enters ? d : UNREACHED;  // an offer that does not enter moves nothing
+    id = enters ? id : NO_LABEL;
+    [[unroll]] for (uint j = 0; j < ROW_MAX; ++j) {  // the offer moves up to its place, the rest one down
+      if (j >= ROW) break;
+      const bool up = before(d, id, rd[j], rb[j]);
+      const uint td = rd[j], tb = rb[j];
+      rd[j] = up ? d : td;
+      rb[j] = up ? id : tb;
+      d = up ? td : d;
+      id = up ? tb : id;
+    }
   }
-  if (changed) {
-    [[unroll]] for (uint j = 0; j < ROW_MAX; ++j)
-      if (j < ROW) row_d[row + j] = rd[j], row_b[row + j] = rb[j];
-  }
-  kth_d[slot] = rd[ROW - 1];
-  kth_b[slot] = rb[ROW - 1];
+  if (!changed) return;  // the K-th label stored with the row is still right
+  [[unroll]] for (uint j = 0; j < ROW_MAX; ++j)
+    if (j < ROW) rows[row + j] = uvec2(rd[j], rb[j]);
+  kth[slot] = uvec2(rd[ROW - 1], rb[ROW - 1]);
 }
 
 void main() {
@@ -80,15 +85,10 @@ void main() {
   }
   for (uint b = 0; b < pc.bones; ++b) {
     const uint d = dist[b * pc.stride + slot], id = bone_id[b];
-    if (d >= FAR || !before(d, id, row_d[last], row_b[last])) continue;
+    if (d >= FAR || !before(d, id, rows[last].x, rows[last].y)) continue;
     uint i = last;
-    for (; i > row && before(d, id, row_d[i - 1], row_b[i - 1]); --i) {
-      row_d[i] = row_d[i - 1];
-      row_b[i] = row_b[i - 1];
-    }
-    row_d[i] = d;
-    row_b[i] = id;
+    for (; i > row && before(d, id, rows[i - 1].x, rows[i - 1].y); --i) rows[i] = rows[i - 1];
+    rows[i] = uvec2(d, id);
   }
-  kth_d[slot] = row_d[last];
-  kth_b[slot] = row_b[last];
+  kth[slot] = rows[last];
 }

@@ -1,5 +1,6 @@
 // Reads the K best labels of the voxel each skin vertex samples (src/gpu/nearest_bones_gpu.cpp):
-// out[v * k + i] = row[sample[v] * k + i], or UNREACHED / NO_LABEL for a vertex without a voxel (-1).
+// out[v * k + i] = row[sample[v] * k + i], each a (distance, bone) pair, or (UNREACHED, NO_LABEL) for a
+// vertex without a voxel (-1).
 // The rows are bound one chunk of voxels at a time (they need not fit one binding): this pass writes the
 // vertices whose voxel lies in [first, first + voxels), and the pass of the first chunk those without one.
 #version 450
@@ -8,11 +9,9 @@
 #include "anatomic_distance_bricks.glsl"
 #define LOCAL_SIZE 64
 layout(local_size_x = LOCAL_SIZE) in;
-layout(std430, binding = 0) readonly buffer RowD { uint row_d[]; };
-layout(std430, binding = 1) readonly buffer RowB { uint row_b[]; };
-layout(std430, binding = 2) readonly buffer Samples { int sample_voxel[]; };
-layout(std430, binding = 3) writeonly buffer OutD { uint out_d[]; };
-layout(std430, binding = 4) writeonly buffer OutB { uint out_b[]; };
+layout(std430, binding = 0) readonly buffer Rows { uvec2 rows[]; };  // [(voxel - first) * k + i]
+layout(std430, binding = 1) readonly buffer Samples { int sample_voxel[]; };
+layout(std430, binding = 2) writeonly buffer Out { uvec2 labels[]; };  // [vertex * k + i]
 layout(push_constant) uniform Push {
   uint count;  // vertices * k
   uint k;
@@ -26,14 +25,10 @@ void main() {
   const uint v = i / pc.k, slot = i - v * pc.k;
   const int s = sample_voxel[v];
   if (s < 0) {
-    if (pc.first == 0) {
-      out_d[i] = UNREACHED;
-      out_b[i] = NO_LABEL;
-    }
+    if (pc.first == 0) labels[i] = uvec2(UNREACHED, NO_LABEL);
     return;
   }
   const uint r = uint(s) - pc.first;  // wraps past the chunk's end for a voxel before it
   if (uint(s) < pc.first || r >= pc.voxels) return;
-  out_d[i] = row_d[r * pc.k + slot];
-  out_b[i] = row_b[r * pc.k + slot];
+  labels[i] = rows[r * pc.k + slot];
 }

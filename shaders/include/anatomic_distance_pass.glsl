@@ -23,6 +23,7 @@ layout(push_constant) uniform Push {
   uint list_capacity;
   uint local_iterations;  // at most this many rounds (a forward and a backward sweep) per visit
   uint lower_bounds;      // index in costs of bone 0's cheapest step of each kind (over all classes)
+  uint prune;             // with PRUNE: 0 while the K-th labels are all empty (then they are not read)
 } pc;
 
 layout(constant_id = 0) const uint NEIGHBORS = 26;  // 26 or 6, fixed when the pipeline is made

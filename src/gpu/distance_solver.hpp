@@ -27,7 +27,7 @@ constexpr uint32_t kMaxBonesPerGroup = 64;
 constexpr uint64_t kMaxPasses = 10'000'000;  // a guard only: the passes stop when nothing changes
 
 struct PassPush {  // shaders/include/anatomic_distance_pass.glsl
-  uint32_t parity, stamp, nbricks, nclasses, list_capacity, local_iterations, lower_bounds;
+  uint32_t parity, stamp, nbricks, nclasses, list_capacity, local_iterations, lower_bounds, prune;
 };
 struct FinalizePush {
   uint32_t parity, max_groups_x, history_index;
@@ -37,6 +37,9 @@ struct InitPush {
 };
 struct SeedPush {
   uint32_t count;
+};
+struct RestartPush {
+  uint32_t count, nbricks, stride;
 };
 struct SamplePush {
   uint32_t count, bones, stride;
@@ -85,13 +88,20 @@ struct Solver {
   // solved before; the relaxation then does not lower a voxel to a value that K labels are ahead of
   // (nearest_bones_pruned.hpp). Null: no pruning. bone_ids: the bone index each of the problem's bones
   // compares with (empty: its own index).
-  const Buffer *kth_d = nullptr, *kth_b = nullptr;
+  const Buffer* kth = nullptr;  // [slot]: (distance, bone) words
+  bool prune = true;            // false while every K-th label is still empty (a metric's first group): none is read
   std::vector<uint32_t> bone_ids;
   // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
   std::vector<uint32_t> first_entries;
+  // With restart_written (the K-nearest solve's many small groups), a group after the first (fresh: the
+  // next group starts every field anew) restarts only the bricks that earlier groups wrote in its places,
+  // not every slot of every place (record_start). Entries are place * bricks + brick.
+  bool restart_written = false, fresh = true;
+  std::vector<uint32_t> written;        // entries written since their place was last restarted
+  std::vector<uint32_t> group_written;  // with restart_written: the last group's entries (written_entries())
   const ComputePipeline *relax_plain = nullptr, *relax_pruned = nullptr;  // made on first use (relax())
-  const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
-  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds;
+  const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr, *restart = nullptr;
+  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds, restarts;
 
   Solver(VulkanContext& c, const DistanceProblem& p, GpuDistanceStats& st, const GpuDistanceOptions& opt)
       : ctx(c), graph(*p.graph), neighbors(p.neighbors), costs(p.class_costs), sources(p.sources), stats(st),
@@ -146,11 +156,11 @@ struct Solver {
   // prune against, made on first use: each variant costs a compilation (about 0.3 s on lavapipe), and a
   // solve uses only one.
   const ComputePipeline& relax() {
-    const ComputePipeline*& p = kth_d ? relax_pruned : relax_plain;
+    const ComputePipeline*& p = kth ? relax_pruned : relax_plain;
     if (!p) {
       std::vector<uint32_t> spec = {uint32_t(neighbors)};
-      if (kth_d) spec.push_back(1u);
-      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush), spec);
+      if (kth) spec.push_back(1u);
+      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 9, sizeof(PassPush), spec);
       check_group_size(*p);
     }
     return *p;
@@ -219,18 +229,60 @@ struct Solver {
   }
 
   // Records the group's start: bone 0's field from the slot classes, copied to the other bones of the
-  // group, the stamps cleared, the sources set to 0.
+  // group (or, with restart_written after the first group, only the bricks written before restarted), the
+  // stamps cleared, the sources set to 0.
   void record_start(CommandRecorder& rec, uint32_t count, size_t seed_slots) {
     const uint64_t dist_bytes = uint64_t(count) * stride * 4;
-    rec.dispatch(*init, {BufferRange(dist, 0, stride * 4), slot_class}, InitPush{uint32_t(stride)}, stride);
-    rec.barrier();
-    for (uint32_t b = 1; b < count; ++b) rec.copy(dist, dist, stride * 4, 0, b * stride * 4);
+    if (!(restart_written && !fresh && record_restart(rec, count))) {
+      rec.dispatch(*init, {BufferRange(dist, 0, stride * 4), slot_class}, InitPush{uint32_t(stride)}, stride);
+      rec.barrier();
+      for (uint32_t b = 1; b < count; ++b) rec.copy(dist, dist, stride * 4, 0, b * stride * 4);
+      const uint32_t nbricks = layout.bricks;
+      written.erase(std::remove_if(written.begin(), written.end(), [&](uint32_t e) { return e / nbricks < count; }),
+                    written.end());
+      fresh = false;
+    }
     rec.fill(stamps, 0);
     rec.barrier();
     if (seed_slots > 0) {
       rec.dispatch(*seed, {BufferRange(dist, 0, dist_bytes), seeds}, SeedPush{uint32_t(seed_slots)}, seed_slots);
       rec.barrier();
     }
+  }
+
+  // Records the restart (FAR / NOWHERE, shaders/anatomic_distance_restart.comp) of the bricks written in
+  // places [0, count) since they were last restarted, and returns true; the other places' entries stay in
+  // `written`. Returns false, recording nothing, when those bricks hold more slots than one whole field:
+  // then starting every field anew (one field made, copied to the others) is cheaper.
+  bool record_restart(CommandRecorder& rec, uint32_t count) {
+    std::vector<uint32_t> now, later;
+    for (uint32_t e : written) (e / layout.bricks < count ? now : later).push_back(e);
+    if (uint64_t(now.size()) * kBrickVoxels > stride) return false;
+    written = std::move(later);
+    if (now.empty()) return true;
+    if (!restart) restart = &ctx.pipeline(shaders::anatomic_distance_restart(), 3, sizeof(RestartPush));
+    if (restarts.size() < now.size() * 4)
+      restarts = Buffer(ctx, now.size() * 4, MemoryUse::DeviceLocal, "bricks to restart");
+    restarts.upload(now);
+    const uint64_t n = uint64_t(now.size()) * kBrickVoxels;
+    rec.dispatch(*restart, {BufferRange(dist, 0, uint64_t(count) * stride * 4), slot_class, restarts},
+                 RestartPush{uint32_t(n), layout.bricks, uint32_t(stride)}, n);
+    rec.barrier();
+    return true;
+  }
+
+  // The entries (place * bricks + brick) the last group's passes wrote, ascending: those of its first
+  // active list and every one a pass listed (its stamp is set). No other brick was written: a pass writes
+  // only the bricks it lists, and the sources lie in the first list's bricks.
+  std::vector<uint32_t> written_entries(uint32_t count) const {
+    const std::vector<uint32_t> stamp = stamps.download_vector<uint32_t>(uint64_t(count) * layout.bricks);
+    std::vector<uint8_t> listed(stamp.size(), 0);
+    for (size_t e = 0; e < stamp.size(); ++e) listed[e] = stamp[e] != 0;
+    for (uint32_t e : first_entries) listed[e] = 1;
+    std::vector<uint32_t> out;
+    for (size_t e = 0; e < listed.size(); ++e)
+      if (listed[e]) out.push_back(uint32_t(e));
+    return out;
   }
 
   // Runs passes in batches (each batch one submission, its list lengths read back once) until no brick
@@ -241,8 +293,14 @@ struct Solver {
     const uint32_t* ctl = control_words();
     uint32_t parity = 0, stamp = 1, batch = 8;
     uint64_t passes_here = 0;
-    const PassPush base{0,     0, nbricks, layout.classes, uint32_t(uint64_t(group_size) * nbricks), local_iterations,
-                        bounds};
+    const PassPush base{0,
+                        0,
+                        nbricks,
+                        layout.classes,
+                        uint32_t(uint64_t(group_size) * nbricks),
+                        local_iterations,
+                        bounds,
+                        prune ? 1u : 0u};
     while (current > 0) {
       rec.timestamp();
       for (uint32_t k = 0; k < batch; ++k) {
@@ -251,11 +309,10 @@ struct Solver {
         push.stamp = ++stamp;
         const uint64_t args = (kCtrlArgs + 3 * parity) * 4;
         const BufferRange field(dist, 0, dist_bytes);
-        const Buffer& kd = kth_d ? *kth_d : slot_class;  // unread without pruning
-        const Buffer& kb = kth_b ? *kth_b : slot_class;
+        const Buffer& kl = kth ? *kth : slot_class;  // unread without pruning
         rec.dispatch_indirect(relax(),
-                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kd, kb},
-                              push, control, args);
+                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kl}, push,
+                              control, args);
         rec.barrier();
         rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control, args);
         rec.barrier();
@@ -291,6 +348,10 @@ struct Solver {
     record_start(rec, count, seed_slots);
     if (n0 == 0) rec.submit_and_wait();  // no bone of the group has a source: only the fill
     run_passes(rec, count, n0, bounds);
+    if (restart_written) {
+      group_written = written_entries(count);
+      written.insert(written.end(), group_written.begin(), group_written.end());
+    }
     const uint32_t* ctl = control_words();
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);

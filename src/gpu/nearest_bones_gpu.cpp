@@ -23,7 +23,7 @@ struct RowSamplePush {
 // Compact voxels per chunk of the label rows: as many as one binding holds, a multiple of 1024 (so every
 // chunk's offset is aligned for any storage-buffer offset alignment up to 4 KiB).
 uint64_t chunk_voxels(uint64_t range, uint32_t k, uint64_t voxels) {
-  const uint64_t fit = range / (uint64_t(k) * 4) / 1024 * 1024;
+  const uint64_t fit = range / (uint64_t(k) * 8) / 1024 * 1024;
   return std::max<uint64_t>(1024, std::min(fit, voxels));
 }
 
@@ -65,53 +65,45 @@ struct NearestSolver {
   detail::Solver solver;
   uint64_t voxels;
   const ComputePipeline* merge;
-  uint64_t chunk;  // compact voxels per binding of the rows (chunk_voxels)
-  Buffer row_d, row_b, kth_d, kth_b, slots, ids, merged;
+  uint64_t chunk;                          // compact voxels per binding of the rows (chunk_voxels)
+  Buffer labels, kth, slots, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
       : ctx(c), k(uint32_t(kk)), solver(c, ob.problem, stats, with_group(options, kk)),
         voxels(ob.problem.graph->size()) {
-    const uint64_t row_bytes = voxels * k * 4;
+    const uint64_t row_bytes = voxels * k * 8;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 8, sizeof(MergePush),
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 6, sizeof(MergePush),
                           {k <= kMergeRowInRegisters ? k : 0u});  // ROW
-    row_d = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: distances");
-    row_b = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels: bones");
-    kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
-    kth_b = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: bone");
+    labels = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels");
+    kth = Buffer(ctx, solver.stride * 8, MemoryUse::DeviceLocal, "K-th best label per slot");
     slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
     slots.upload(solver.layout.slot_of_compact);
     merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
-    solver.kth_d = &kth_d;
-    solver.kth_b = &kth_b;
+    solver.restart_written = true;
+    solver.kth = &kth;
   }
 
-  // The rows of compact voxels [first, first + n) of `buf` as one binding.
-  BufferRange rows(const Buffer& buf, uint64_t first, uint64_t n) const {
-    return BufferRange(buf, first * k * 4, n * k * 4);
-  }
+  // The label rows of compact voxels [first, first + n) as one binding.
+  BufferRange rows(uint64_t first, uint64_t n) const { return BufferRange(labels, first * k * 8, n * k * 8); }
 
   static GpuDistanceOptions with_group(GpuDistanceOptions o, int kk) {
     if (o.bones_per_group == 0) o.bones_per_group = uint32_t(kk);
     return o;
   }
 
-  // The compact voxels of the bricks that the last group's passes wrote (a bone's sources' bricks and
-  // their neighbours, and every brick a pass listed: its stamp is set), ascending, and where each chunk's
-  // part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by the group: the passes
-  // write only the bricks they list, and everything else is still FAR. Compact voxels are numbered brick
-  // by brick in slot order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
-  std::vector<uint32_t> reached_voxels(uint32_t count, std::vector<uint32_t>& starts) const {
+  // The compact voxels of the bricks that the last group's passes wrote (Solver::group_written), ascending,
+  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by
+  // the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot order
+  // (traversal_graph.hpp), so listing the bricks in order lists them ascending.
+  std::vector<uint32_t> reached_voxels(std::vector<uint32_t>& starts) const {
     const uint32_t nbricks = solver.layout.bricks;
-    const std::vector<uint32_t> stamp = solver.stamps.download_vector<uint32_t>(uint64_t(count) * nbricks);
     std::vector<uint8_t> brick(nbricks, 0);
-    for (uint32_t e = 0; e < stamp.size(); ++e)
-      if (stamp[e] != 0) brick[e % nbricks] = 1;
-    for (uint32_t e : solver.first_entries) brick[e % nbricks] = 1;
+    for (uint32_t e : solver.group_written) brick[e % nbricks] = 1;
     const std::vector<int32_t>& compact_of_slot = solver.graph.compact_of_slot;
     std::vector<uint32_t> out;
     out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels);
@@ -129,7 +121,7 @@ struct NearestSolver {
   // Adds the group's fields at the voxels it reached to the rows (shaders/nearest_bones_merge.comp).
   void merge_group(size_t f, uint32_t count) {
     std::vector<uint32_t> starts;
-    const std::vector<uint32_t> reached = reached_voxels(count, starts);
+    const std::vector<uint32_t> reached = reached_voxels(starts);
     if (reached.empty()) return;
     merged.upload(reached);
     ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
@@ -138,10 +130,10 @@ struct NearestSolver {
       const uint32_t n = starts[c + 1] - starts[c];
       if (n == 0) continue;
       const uint64_t first = uint64_t(c) * chunk, len = std::min(chunk, voxels - first);
-      rec.dispatch(*merge,
-                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids,
-                    rows(row_d, first, len), rows(row_b, first, len), kth_d, kth_b},
-                   MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
+      rec.dispatch(
+          *merge,
+          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids, rows(first, len), kth},
+          MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
     }
     rec.submit_and_wait();
   }
@@ -150,14 +142,15 @@ struct NearestSolver {
   void solve_metric(size_t first, size_t end) {
     {
       CommandRecorder rec(ctx);
-      rec.fill(row_d, kUnreached);
-      rec.fill(row_b, kNoLabel);
-      rec.fill(kth_d, kUnreached);
-      rec.fill(kth_b, kNoLabel);
+      static_assert(kUnreached == kNoLabel);
+      rec.fill(labels, kUnreached);  // every label (UNREACHED, NO_LABEL): empty rows
+      rec.fill(kth, kUnreached);     // the empty row's last label
       rec.submit_and_wait();
     }
+    solver.fresh = true;
     for (size_t f = first; f < end; f += solver.group_size) {
       const uint32_t count = uint32_t(std::min<size_t>(solver.group_size, end - f));
+      solver.prune = f != first;  // the first group's K-th labels are all empty: the plain kernel is the same
       solver.solve_group(f, count);
       merge_group(f, count);
     }
@@ -172,13 +165,17 @@ NearestBones empty_rows(size_t n, int k) {
   return out;
 }
 
-// Host labels from the device's words (NO_LABEL -> kNoBone).
-NearestBones to_nearest(std::vector<uint32_t> d, const std::vector<uint32_t>& b, int k) {
+// Host labels from the device's (distance, bone) word pairs (NO_LABEL -> kNoBone).
+NearestBones to_nearest(const std::vector<uint32_t>& labels, int k) {
   NearestBones out;
   out.k = k;
-  out.distance = std::move(d);
-  out.bone.resize(b.size());
-  for (size_t i = 0; i < b.size(); ++i) out.bone[i] = b[i] == kNoLabel ? kNoBone : uint16_t(b[i]);
+  const size_t n = labels.size() / 2;
+  out.distance.resize(n);
+  out.bone.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    out.distance[i] = labels[2 * i];
+    out.bone[i] = labels[2 * i + 1] == kNoLabel ? kNoBone : uint16_t(labels[2 * i + 1]);
+  }
   return out;
 }
 
@@ -212,7 +209,7 @@ NearestBones nearest_bones_gpu(VulkanContext& ctx, const DistanceProblem& proble
   const size_t n = problem.graph->size();
   return solve_all(ctx, problem, n, stats, options, [&](NearestSolver& ns) {
     const size_t words = n * size_t(ns.k);
-    return to_nearest(ns.row_d.download_vector<uint32_t>(words), ns.row_b.download_vector<uint32_t>(words), int(ns.k));
+    return to_nearest(ns.labels.download_vector<uint32_t>(2 * words), int(ns.k));
   });
 }
 
@@ -222,25 +219,24 @@ NearestBones nearest_bones_gpu_sampled(VulkanContext& ctx, const DistanceProblem
   for (int32_t s : sample_voxels)
     if (s >= 0 && size_t(s) >= problem.graph->size()) fail(ErrorKind::Internal, "sample voxel index out of range");
   const size_t nv = sample_voxels.size();
-  std::unique_ptr<Buffer> samples, out_d, out_b;
+  std::unique_ptr<Buffer> samples, out;
   return solve_all(ctx, problem, nv, stats, options, [&](NearestSolver& ns) {
     const uint64_t words = uint64_t(nv) * ns.k;
     if (!samples) {
       samples = std::make_unique<Buffer>(ctx, nv * 4, MemoryUse::DeviceLocal, "sample voxels of the vertices");
       samples->upload(sample_voxels);
-      out_d = std::make_unique<Buffer>(ctx, words * 4, MemoryUse::DeviceLocal, "K nearest labels of the vertices");
-      out_b = std::make_unique<Buffer>(ctx, words * 4, MemoryUse::DeviceLocal, "K nearest bones of the vertices");
+      out = std::make_unique<Buffer>(ctx, words * 8, MemoryUse::DeviceLocal, "K nearest labels of the vertices");
     }
-    const ComputePipeline& read = ctx.pipeline(shaders::nearest_bones_sample(), 5, sizeof(RowSamplePush));
+    const ComputePipeline& read = ctx.pipeline(shaders::nearest_bones_sample(), 3, sizeof(RowSamplePush));
     CommandRecorder rec(ctx);
     for (uint64_t first = 0; first < ns.voxels; first += ns.chunk) {
       const uint64_t n = std::min(ns.chunk, ns.voxels - first);
-      rec.dispatch(read, {ns.rows(ns.row_d, first, n), ns.rows(ns.row_b, first, n), *samples, *out_d, *out_b},
+      rec.dispatch(read, {ns.rows(first, n), *samples, *out},
                    RowSamplePush{uint32_t(words), ns.k, uint32_t(first), uint32_t(n)}, words);
       rec.barrier();
     }
     rec.submit_and_wait();
-    return to_nearest(out_d->download_vector<uint32_t>(words), out_b->download_vector<uint32_t>(words), int(ns.k));
+    return to_nearest(out->download_vector<uint32_t>(2 * words), int(ns.k));
   });
 }
 
