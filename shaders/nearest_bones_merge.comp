@@ -2,9 +2,12 @@
 // distance fields to the K best labels of the voxels the group reached. One invocation per listed compact
 // voxel (the host lists the voxels of the bricks the group's passes wrote; all others are still FAR): each
 // bone of the group that reached the voxel (a value below FAR: the length of a real path) offers
-// (distance, bone id); the row keeps the K smallest in (distance, bone) order, sorted, UNREACHED /
-// NO_LABEL in empty slots, and the voxel's K-th best is copied to kth at its slot for the next groups'
-// pruning (the register path writes it only when the row changed; it starts as the empty row's). The host binds the rows one chunk of voxels at a time (so they need not fit one
+// (distance, bone id); the row keeps the K smallest in (distance, bone) order, sorted, (UNREACHED,
+// NO_LABEL) in empty slots, and the voxel's K-th best is copied to kth at its slot for the next groups'
+// pruning (the register path writes it only when the row changed; it starts as the empty row's). Each
+// field's value read is set back to FAR, so that the next group starts from fields at their start without
+// making them anew (the listed voxels are every traversable voxel any bone of the group wrote; the others
+// never left their start). The host binds the rows one chunk of voxels at a time (so they need not fit one
 // binding) and lists each chunk's voxels apart: v - pc.first is the voxel's row within the chunk.
 //
 // With ROW (a specialization constant: K when it is at most ROW_MAX, else 0) the row is kept in
@@ -22,7 +25,7 @@
 layout(local_size_x = LOCAL_SIZE) in;
 #define ROW_MAX 8
 layout(constant_id = 0) const uint ROW = 0;
-layout(std430, binding = 0) readonly buffer Dist { uint dist[]; };     // [bone][slot]
+layout(std430, binding = 0) buffer Dist { uint dist[]; };               // [bone][slot]
 layout(std430, binding = 1) readonly buffer Slots { uint slot_of[]; };   // [compact voxel]
 layout(std430, binding = 2) readonly buffer Reached { uint voxel[]; };   // compact voxels, chunk by chunk
 layout(std430, binding = 3) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
@@ -53,6 +56,7 @@ void merge_in_registers(uint slot, uint row) {
   bool changed = false;
   for (uint b = 0; b < pc.bones; ++b) {
     uint d = dist[b * pc.stride + slot], id = bone_id[b];
+    dist[b * pc.stride + slot] = FAR;
     const bool enters = d < FAR && before(d, id, rd[ROW - 1], rb[ROW - 1]);
     changed = changed || enters;
     d = enters ? d : UNREACHED;  // an offer that does not enter moves nothing
@@ -85,6 +89,7 @@ void main() {
   }
   for (uint b = 0; b < pc.bones; ++b) {
     const uint d = dist[b * pc.stride + slot], id = bone_id[b];
+    dist[b * pc.stride + slot] = FAR;
     if (d >= FAR || !before(d, id, rows[last].x, rows[last].y)) continue;
     uint i = last;
     for (; i > row && before(d, id, rows[i - 1].x, rows[i - 1].y); --i) rows[i] = rows[i - 1];

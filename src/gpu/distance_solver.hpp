@@ -38,9 +38,6 @@ struct InitPush {
 struct SeedPush {
   uint32_t count;
 };
-struct RestartPush {
-  uint32_t count, nbricks, stride;
-};
 struct SamplePush {
   uint32_t count, bones, stride;
 };
@@ -93,15 +90,15 @@ struct Solver {
   std::vector<uint32_t> bone_ids;
   // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
   std::vector<uint32_t> first_entries;
-  // With restart_written (the K-nearest solve's many small groups), a group after the first (fresh: the
-  // next group starts every field anew) restarts only the bricks that earlier groups wrote in its places,
-  // not every slot of every place (record_start). Entries are place * bricks + brick.
-  bool restart_written = false, fresh = true;
-  std::vector<uint32_t> written;        // entries written since their place was last restarted
-  std::vector<uint32_t> group_written;  // with restart_written: the last group's entries (written_entries())
+  // The K-nearest solve's many small groups: with list_written, each group's written entries (place *
+  // bricks + brick) are kept in group_written (written_entries()); with at_start, the caller has put every
+  // written voxel of the places back to FAR (nearest_bones_merge.comp does, as it reads them), so the next
+  // group's start skips making the fields anew.
+  bool list_written = false, at_start = false;
+  std::vector<uint32_t> group_written;
   const ComputePipeline *relax_plain = nullptr, *relax_pruned = nullptr;  // made on first use (relax())
-  const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr, *restart = nullptr;
-  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds, restarts;
+  const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
+  Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds;
 
   Solver(VulkanContext& c, const DistanceProblem& p, GpuDistanceStats& st, const GpuDistanceOptions& opt)
       : ctx(c), graph(*p.graph), neighbors(p.neighbors), costs(p.class_costs), sources(p.sources), stats(st),
@@ -229,18 +226,13 @@ struct Solver {
   }
 
   // Records the group's start: bone 0's field from the slot classes, copied to the other bones of the
-  // group (or, with restart_written after the first group, only the bricks written before restarted), the
-  // stamps cleared, the sources set to 0.
+  // group (unless at_start: the fields are at their start already), the stamps cleared, the sources set to 0.
   void record_start(CommandRecorder& rec, uint32_t count, size_t seed_slots) {
     const uint64_t dist_bytes = uint64_t(count) * stride * 4;
-    if (!(restart_written && !fresh && record_restart(rec, count))) {
+    if (!at_start) {
       rec.dispatch(*init, {BufferRange(dist, 0, stride * 4), slot_class}, InitPush{uint32_t(stride)}, stride);
       rec.barrier();
       for (uint32_t b = 1; b < count; ++b) rec.copy(dist, dist, stride * 4, 0, b * stride * 4);
-      const uint32_t nbricks = layout.bricks;
-      written.erase(std::remove_if(written.begin(), written.end(), [&](uint32_t e) { return e / nbricks < count; }),
-                    written.end());
-      fresh = false;
     }
     rec.fill(stamps, 0);
     rec.barrier();
@@ -248,27 +240,6 @@ struct Solver {
       rec.dispatch(*seed, {BufferRange(dist, 0, dist_bytes), seeds}, SeedPush{uint32_t(seed_slots)}, seed_slots);
       rec.barrier();
     }
-  }
-
-  // Records the restart (FAR / NOWHERE, shaders/anatomic_distance_restart.comp) of the bricks written in
-  // places [0, count) since they were last restarted, and returns true; the other places' entries stay in
-  // `written`. Returns false, recording nothing, when those bricks hold more slots than one whole field:
-  // then starting every field anew (one field made, copied to the others) is cheaper.
-  bool record_restart(CommandRecorder& rec, uint32_t count) {
-    std::vector<uint32_t> now, later;
-    for (uint32_t e : written) (e / layout.bricks < count ? now : later).push_back(e);
-    if (uint64_t(now.size()) * kBrickVoxels > stride) return false;
-    written = std::move(later);
-    if (now.empty()) return true;
-    if (!restart) restart = &ctx.pipeline(shaders::anatomic_distance_restart(), 3, sizeof(RestartPush));
-    if (restarts.size() < now.size() * 4)
-      restarts = Buffer(ctx, now.size() * 4, MemoryUse::DeviceLocal, "bricks to restart");
-    restarts.upload(now);
-    const uint64_t n = uint64_t(now.size()) * kBrickVoxels;
-    rec.dispatch(*restart, {BufferRange(dist, 0, uint64_t(count) * stride * 4), slot_class, restarts},
-                 RestartPush{uint32_t(n), layout.bricks, uint32_t(stride)}, n);
-    rec.barrier();
-    return true;
   }
 
   // The entries (place * bricks + brick) the last group's passes wrote, ascending: those of its first
@@ -348,10 +319,7 @@ struct Solver {
     record_start(rec, count, seed_slots);
     if (n0 == 0) rec.submit_and_wait();  // no bone of the group has a source: only the fill
     run_passes(rec, count, n0, bounds);
-    if (restart_written) {
-      group_written = written_entries(count);
-      written.insert(written.end(), group_written.begin(), group_written.end());
-    }
+    if (list_written) group_written = written_entries(count);
     const uint32_t* ctl = control_words();
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);

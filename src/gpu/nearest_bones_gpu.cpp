@@ -84,7 +84,7 @@ struct NearestSolver {
     merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
-    solver.restart_written = true;
+    solver.list_written = true;
     solver.kth = &kth;
   }
 
@@ -118,7 +118,8 @@ struct NearestSolver {
     return out;
   }
 
-  // Adds the group's fields at the voxels it reached to the rows (shaders/nearest_bones_merge.comp).
+  // Adds the group's fields at the voxels it reached to the rows and puts those voxels of the fields back to
+  // FAR, their start for the next group (shaders/nearest_bones_merge.comp).
   void merge_group(size_t f, uint32_t count) {
     std::vector<uint32_t> starts;
     const std::vector<uint32_t> reached = reached_voxels(starts);
@@ -147,10 +148,10 @@ struct NearestSolver {
       rec.fill(kth, kUnreached);     // the empty row's last label
       rec.submit_and_wait();
     }
-    solver.fresh = true;
     for (size_t f = first; f < end; f += solver.group_size) {
       const uint32_t count = uint32_t(std::min<size_t>(solver.group_size, end - f));
-      solver.prune = f != first;  // the first group's K-th labels are all empty: the plain kernel is the same
+      solver.prune = f != first;     // the first group's K-th labels are all empty: none is read
+      solver.at_start = f != first;  // each merge puts the fields it read back to FAR
       solver.solve_group(f, count);
       merge_group(f, count);
     }
