@@ -26,11 +26,10 @@ layout(local_size_x = LOCAL_SIZE) in;
 #define ROW_MAX 8
 layout(constant_id = 0) const uint ROW = 0;
 layout(std430, binding = 0) buffer Dist { uint dist[]; };               // [bone][slot]
-layout(std430, binding = 1) readonly buffer Slots { uint slot_of[]; };   // [compact voxel]
-layout(std430, binding = 2) readonly buffer Reached { uint voxel[]; };   // compact voxels, chunk by chunk
-layout(std430, binding = 3) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
-layout(std430, binding = 4) buffer Rows { uvec2 rows[]; };           // [(v - first) * k + i]: (distance, bone)
-layout(std430, binding = 5) writeonly buffer Kth { uvec2 kth[]; };  // [slot]: (distance, bone)
+layout(std430, binding = 1) readonly buffer Reached { uvec2 voxel[]; };  // (compact voxel, slot), chunk by chunk
+layout(std430, binding = 2) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
+layout(std430, binding = 3) buffer Rows { uvec2 rows[]; };               // [(v - first) * k + i]: (distance, bone)
+layout(std430, binding = 4) writeonly buffer Kth { uvec2 kth[]; };       // [slot]: (distance, bone)
 layout(push_constant) uniform Push {
   uint count;   // listed voxels of this chunk
   uint bones;   // bones in this group
@@ -80,9 +79,10 @@ void merge_in_registers(uint slot, uint row) {
 void main() {
   const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i >= pc.count) return;
-  const uint v = voxel[pc.offset + i];
+  const uvec2 listed = voxel[pc.offset + i];
+  const uint v = listed.x, slot = listed.y;
   if (v - pc.first >= pc.len) return;  // not in this chunk's rows (the host lists each chunk apart)
-  const uint slot = slot_of[v], row = (v - pc.first) * pc.k, last = row + pc.k - 1;
+  const uint row = (v - pc.first) * pc.k, last = row + pc.k - 1;
   if (ROW > 0) {
     merge_in_registers(slot, row);
     return;

@@ -65,8 +65,8 @@ struct NearestSolver {
   detail::Solver solver;
   uint64_t voxels;
   const ComputePipeline* merge;
-  uint64_t chunk;                          // compact voxels per binding of the rows (chunk_voxels)
-  Buffer labels, kth, slots, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
+  uint64_t chunk;                   // compact voxels per binding of the rows (chunk_voxels)
+  Buffer labels, kth, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
@@ -75,13 +75,11 @@ struct NearestSolver {
     const uint64_t row_bytes = voxels * k * 8;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 6, sizeof(MergePush),
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 5, sizeof(MergePush),
                           {k <= kMergeRowInRegisters ? k : 0u});  // ROW
     labels = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels");
     kth = Buffer(ctx, solver.stride * 8, MemoryUse::DeviceLocal, "K-th best label per slot");
-    slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
-    slots.upload(solver.layout.slot_of_compact);
-    merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
+    merged = Buffer(ctx, voxels * 8, MemoryUse::DeviceLocal, "voxels a group of bones reached, with their slots");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
     solver.list_written = true;
@@ -97,23 +95,23 @@ struct NearestSolver {
   }
 
   // The compact voxels of the bricks that the last group's passes wrote (Solver::group_written), ascending,
-  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by
-  // the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot order
-  // (traversal_graph.hpp), so listing the bricks in order lists them ascending.
+  // each with its slot (word pairs), and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other
+  // voxel was reached by the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot
+  // order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
   std::vector<uint32_t> reached_voxels(std::vector<uint32_t>& starts) const {
     const uint32_t nbricks = solver.layout.bricks;
     std::vector<uint8_t> brick(nbricks, 0);
     for (uint32_t e : solver.group_written) brick[e % nbricks] = 1;
     const std::vector<int32_t>& compact_of_slot = solver.graph.compact_of_slot;
     std::vector<uint32_t> out;
-    out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels);
+    out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels * 2);
     for (uint32_t b = 0; b < nbricks; ++b)
       if (brick[b])
         for (uint64_t s = uint64_t(b) * kBrickVoxels; s < uint64_t(b + 1) * kBrickVoxels; ++s)
-          if (compact_of_slot[s] >= 0) out.push_back(uint32_t(compact_of_slot[s]));
+          if (compact_of_slot[s] >= 0) out.insert(out.end(), {uint32_t(compact_of_slot[s]), uint32_t(s)});
     const size_t chunks = size_t((voxels + chunk - 1) / chunk);
     starts.assign(chunks + 1, 0);
-    for (uint32_t v : out) ++starts[v / chunk + 1];
+    for (size_t i = 0; i < out.size(); i += 2) ++starts[out[i] / chunk + 1];
     for (size_t c = 0; c < chunks; ++c) starts[c + 1] += starts[c];
     return out;
   }
@@ -133,7 +131,7 @@ struct NearestSolver {
       const uint64_t first = uint64_t(c) * chunk, len = std::min(chunk, voxels - first);
       rec.dispatch(
           *merge,
-          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids, rows(first, len), kth},
+          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), merged, ids, rows(first, len), kth},
           MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
     }
     rec.submit_and_wait();
