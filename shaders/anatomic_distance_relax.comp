@@ -45,7 +45,8 @@ layout(std430, binding = 7) writeonly buffer Visits { uint visits[]; };  // [lis
 // (distance, bone) of the bones solved before; a voxel is not lowered to a value with K labels ahead of it
 // (src/cpu/nearest_bones_pruned.hpp says why the K nearest stay exact). The bone's id is costs[bounds + bone].w.
 layout(constant_id = 1) const uint PRUNE = 0;
-layout(std430, binding = 8) readonly buffer Kth { uvec2 kth[]; };  // [slot]: (distance, bone)
+layout(std430, binding = 8) readonly buffer KthD { uint kth_d[]; };  // [slot]
+layout(std430, binding = 9) readonly buffer KthB { uint kth_b[]; };  // [slot] (two arrays: each fits a binding as a field does)
 
 #include "anatomic_distance_pass.glsl"
 
@@ -80,8 +81,8 @@ void main() {
   if (PRUNE != 0 && pc.prune != 0) {
     const uint bone_id = costs[pc.lower_bounds + bone].w;
     [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) {
-      const uvec2 kl = kth[brick * BRICK_VOXELS + uint(v)];
-      lim[v] = bone_id < kl.y ? kl.x : kl.x - 1u;
+      const uint slot = brick * BRICK_VOXELS + uint(v), kd = kth_d[slot];
+      lim[v] = bone_id < kth_b[slot] ? kd : kd - 1u;
     }
   }
 

@@ -3,8 +3,8 @@
 // voxel (the host lists the voxels of the bricks the group's passes wrote; all others are still FAR): each
 // bone of the group that reached the voxel (a value below FAR: the length of a real path) offers
 // (distance, bone id); the row keeps the K smallest in (distance, bone) order, sorted, (UNREACHED,
-// NO_LABEL) in empty slots, and the voxel's K-th best is copied to kth at its slot for the next groups'
-// pruning (the register path writes it only when the row changed; it starts as the empty row's). Each
+// NO_LABEL) in empty slots, and the voxel's K-th best is copied to kth_d / kth_b at its slot for the next
+// groups' pruning (the register path writes it only when the row changed; it starts as the empty row's). Each
 // field's value read is set back to FAR, so that the next group starts from fields at their start without
 // making them anew (the listed voxels are every traversable voxel any bone of the group wrote; the others
 // never left their start). The host binds the rows one chunk of voxels at a time (so they need not fit one
@@ -26,10 +26,12 @@ layout(local_size_x = LOCAL_SIZE) in;
 #define ROW_MAX 8
 layout(constant_id = 0) const uint ROW = 0;
 layout(std430, binding = 0) buffer Dist { uint dist[]; };               // [bone][slot]
-layout(std430, binding = 1) readonly buffer Reached { uvec2 voxel[]; };  // (compact voxel, slot), chunk by chunk
-layout(std430, binding = 2) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
-layout(std430, binding = 3) buffer Rows { uvec2 rows[]; };               // [(v - first) * k + i]: (distance, bone)
-layout(std430, binding = 4) writeonly buffer Kth { uvec2 kth[]; };       // [slot]: (distance, bone)
+layout(std430, binding = 1) readonly buffer Slots { uint slot_of[]; };   // [compact voxel]
+layout(std430, binding = 2) readonly buffer Reached { uint voxel[]; };   // compact voxels, chunk by chunk
+layout(std430, binding = 3) readonly buffer Ids { uint bone_id[]; };     // [bone of the group]
+layout(std430, binding = 4) buffer Rows { uvec2 rows[]; };               // [(v - first) * k + i]: (distance, bone)
+layout(std430, binding = 5) writeonly buffer KthD { uint kth_d[]; };     // [slot]
+layout(std430, binding = 6) writeonly buffer KthB { uint kth_b[]; };     // [slot]
 layout(push_constant) uniform Push {
   uint count;   // listed voxels of this chunk
   uint bones;   // bones in this group
@@ -73,16 +75,16 @@ void merge_in_registers(uint slot, uint row) {
   if (!changed) return;  // the K-th label stored with the row is still right
   [[unroll]] for (uint j = 0; j < ROW_MAX; ++j)
     if (j < ROW) rows[row + j] = uvec2(rd[j], rb[j]);
-  kth[slot] = uvec2(rd[ROW - 1], rb[ROW - 1]);
+  kth_d[slot] = rd[ROW - 1];
+  kth_b[slot] = rb[ROW - 1];
 }
 
 void main() {
   const uint i = linear_invocation_id(LOCAL_SIZE);
   if (i >= pc.count) return;
-  const uvec2 listed = voxel[pc.offset + i];
-  const uint v = listed.x, slot = listed.y;
+  const uint v = voxel[pc.offset + i];
   if (v - pc.first >= pc.len) return;  // not in this chunk's rows (the host lists each chunk apart)
-  const uint row = (v - pc.first) * pc.k, last = row + pc.k - 1;
+  const uint slot = slot_of[v], row = (v - pc.first) * pc.k, last = row + pc.k - 1;
   if (ROW > 0) {
     merge_in_registers(slot, row);
     return;
@@ -95,5 +97,6 @@ void main() {
     for (; i > row && before(d, id, rows[i - 1].x, rows[i - 1].y); --i) rows[i] = rows[i - 1];
     rows[i] = uvec2(d, id);
   }
-  kth[slot] = rows[last];
+  kth_d[slot] = rows[last].x;
+  kth_b[slot] = rows[last].y;
 }

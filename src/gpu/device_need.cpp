@@ -30,7 +30,7 @@ DistanceNeed distance_need(uint64_t bricks, int labels_k) {
   if (labels_k > 0) {
     // nearest_bones_gpu.cpp, NearestSolver: K - 1 more fields in a group of K bones (and their lists, stamps
     // and visit flags), rows of K distance and K bone words per voxel, the K-th label's two words per slot,
-    // the list of the voxels a group reached with their slots (at most two words per voxel)
+    // the slot of every voxel and the list of the voxels a group reached (at most one word per voxel each)
     const uint64_t k = uint64_t(labels_k), slots = bricks * kVoxelBrickVoxels;
     n.labels = 2 * slots * k * 4 + 2 * slots * 4;
     n.total += (k - 1) * (field + bricks * (2 * 4 + 4 + 4)) + n.labels + 2 * slots * 4;

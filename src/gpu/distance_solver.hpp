@@ -85,8 +85,8 @@ struct Solver {
   // solved before; the relaxation then does not lower a voxel to a value that K labels are ahead of
   // (nearest_bones_pruned.hpp). Null: no pruning. bone_ids: the bone index each of the problem's bones
   // compares with (empty: its own index).
-  const Buffer* kth = nullptr;  // [slot]: (distance, bone) words
-  bool prune = true;            // false while every K-th label is still empty (a metric's first group): none is read
+  const Buffer *kth_d = nullptr, *kth_b = nullptr;
+  bool prune = true;  // false while every K-th label is still empty (a metric's first group): none is read
   std::vector<uint32_t> bone_ids;
   // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
   std::vector<uint32_t> first_entries;
@@ -153,11 +153,11 @@ struct Solver {
   // prune against, made on first use: each variant costs a compilation (about 0.3 s on lavapipe), and a
   // solve uses only one.
   const ComputePipeline& relax() {
-    const ComputePipeline*& p = kth ? relax_pruned : relax_plain;
+    const ComputePipeline*& p = kth_d ? relax_pruned : relax_plain;
     if (!p) {
       std::vector<uint32_t> spec = {uint32_t(neighbors)};
-      if (kth) spec.push_back(1u);
-      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 9, sizeof(PassPush), spec);
+      if (kth_d) spec.push_back(1u);
+      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush), spec);
       check_group_size(*p);
     }
     return *p;
@@ -280,10 +280,11 @@ struct Solver {
         push.stamp = ++stamp;
         const uint64_t args = (kCtrlArgs + 3 * parity) * 4;
         const BufferRange field(dist, 0, dist_bytes);
-        const Buffer& kl = kth ? *kth : slot_class;  // unread without pruning
+        const Buffer& kd = kth_d ? *kth_d : slot_class;  // unread without pruning
+        const Buffer& kb = kth_b ? *kth_b : slot_class;
         rec.dispatch_indirect(relax(),
-                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kl}, push,
-                              control, args);
+                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kd, kb},
+                              push, control, args);
         rec.barrier();
         rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control, args);
         rec.barrier();

@@ -65,8 +65,8 @@ struct NearestSolver {
   detail::Solver solver;
   uint64_t voxels;
   const ComputePipeline* merge;
-  uint64_t chunk;                   // compact voxels per binding of the rows (chunk_voxels)
-  Buffer labels, kth, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
+  uint64_t chunk;                                   // compact voxels per binding of the rows (chunk_voxels)
+  Buffer labels, kth_d, kth_b, slots, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
@@ -75,15 +75,20 @@ struct NearestSolver {
     const uint64_t row_bytes = voxels * k * 8;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 5, sizeof(MergePush),
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 7, sizeof(MergePush),
                           {k <= kMergeRowInRegisters ? k : 0u});  // ROW
     labels = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels");
-    kth = Buffer(ctx, solver.stride * 8, MemoryUse::DeviceLocal, "K-th best label per slot");
-    merged = Buffer(ctx, voxels * 8, MemoryUse::DeviceLocal, "voxels a group of bones reached, with their slots");
+    // The K-th labels as two arrays of one word per slot, so that each fits a binding as a bone's field does.
+    kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
+    kth_b = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: bone");
+    slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
+    slots.upload(solver.layout.slot_of_compact);
+    merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
     solver.list_written = true;
-    solver.kth = &kth;
+    solver.kth_d = &kth_d;
+    solver.kth_b = &kth_b;
   }
 
   // The label rows of compact voxels [first, first + n) as one binding.
@@ -95,7 +100,7 @@ struct NearestSolver {
   }
 
   // The compact voxels of the bricks that the last group's passes wrote (Solver::group_written), ascending,
-  // each with its slot (word pairs), and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other
+  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other
   // voxel was reached by the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot
   // order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
   std::vector<uint32_t> reached_voxels(std::vector<uint32_t>& starts) const {
@@ -104,14 +109,14 @@ struct NearestSolver {
     for (uint32_t e : solver.group_written) brick[e % nbricks] = 1;
     const std::vector<int32_t>& compact_of_slot = solver.graph.compact_of_slot;
     std::vector<uint32_t> out;
-    out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels * 2);
+    out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels);
     for (uint32_t b = 0; b < nbricks; ++b)
       if (brick[b])
         for (uint64_t s = uint64_t(b) * kBrickVoxels; s < uint64_t(b + 1) * kBrickVoxels; ++s)
-          if (compact_of_slot[s] >= 0) out.insert(out.end(), {uint32_t(compact_of_slot[s]), uint32_t(s)});
+          if (compact_of_slot[s] >= 0) out.push_back(uint32_t(compact_of_slot[s]));
     const size_t chunks = size_t((voxels + chunk - 1) / chunk);
     starts.assign(chunks + 1, 0);
-    for (size_t i = 0; i < out.size(); i += 2) ++starts[out[i] / chunk + 1];
+    for (uint32_t v : out) ++starts[v / chunk + 1];
     for (size_t c = 0; c < chunks; ++c) starts[c + 1] += starts[c];
     return out;
   }
@@ -129,10 +134,10 @@ struct NearestSolver {
       const uint32_t n = starts[c + 1] - starts[c];
       if (n == 0) continue;
       const uint64_t first = uint64_t(c) * chunk, len = std::min(chunk, voxels - first);
-      rec.dispatch(
-          *merge,
-          {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), merged, ids, rows(first, len), kth},
-          MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
+      rec.dispatch(*merge,
+                   {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids,
+                    rows(first, len), kth_d, kth_b},
+                   MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
     }
     rec.submit_and_wait();
   }
@@ -143,7 +148,8 @@ struct NearestSolver {
       CommandRecorder rec(ctx);
       static_assert(kUnreached == kNoLabel);
       rec.fill(labels, kUnreached);  // every label (UNREACHED, NO_LABEL): empty rows
-      rec.fill(kth, kUnreached);     // the empty row's last label
+      rec.fill(kth_d, kUnreached);   // the empty row's last label
+      rec.fill(kth_b, kNoLabel);
       rec.submit_and_wait();
     }
     for (size_t f = first; f < end; f += solver.group_size) {
