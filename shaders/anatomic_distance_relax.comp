@@ -45,8 +45,9 @@ layout(std430, binding = 7) writeonly buffer Visits { uint visits[]; };  // [lis
 // (distance, bone) of the bones solved before; a voxel is not lowered to a value with K labels ahead of it
 // (src/cpu/nearest_bones_pruned.hpp says why the K nearest stay exact). The bone's id is costs[bounds + bone].w.
 layout(constant_id = 1) const uint PRUNE = 0;
+// Two arrays of one word per slot, so that each fits a binding wherever a bone's field does.
 layout(std430, binding = 8) readonly buffer KthD { uint kth_d[]; };  // [slot]
-layout(std430, binding = 9) readonly buffer KthB { uint kth_b[]; };  // [slot] (two arrays: each fits a binding as a field does)
+layout(std430, binding = 9) readonly buffer KthB { uint kth_b[]; };  // [slot]
 
 #include "anatomic_distance_pass.glsl"
 

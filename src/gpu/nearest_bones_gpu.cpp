@@ -100,9 +100,9 @@ struct NearestSolver {
   }
 
   // The compact voxels of the bricks that the last group's passes wrote (Solver::group_written), ascending,
-  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other
-  // voxel was reached by the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot
-  // order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
+  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by
+  // the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot order
+  // (traversal_graph.hpp), so listing the bricks in order lists them ascending.
   std::vector<uint32_t> reached_voxels(std::vector<uint32_t>& starts) const {
     const uint32_t nbricks = solver.layout.bricks;
     std::vector<uint8_t> brick(nbricks, 0);
