@@ -86,16 +86,13 @@ struct Solver {
   // (nearest_bones_pruned.hpp). Null: no pruning. bone_ids: the bone index each of the problem's bones
   // compares with (empty: its own index).
   const Buffer *kth_d = nullptr, *kth_b = nullptr;
-  bool prune = true;  // false while every K-th label is still empty (a metric's first group): none is read
   std::vector<uint32_t> bone_ids;
   // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
   std::vector<uint32_t> first_entries;
-  // The K-nearest solve's many small groups: with list_written, each group's written entries (place *
-  // bricks + brick) are kept in group_written (written_entries()); with at_start, the caller has put every
-  // written voxel of the places back to FAR (nearest_bones_merge.comp does, as it reads them), so the next
-  // group's start skips making the fields anew.
-  bool list_written = false, at_start = false;
-  std::vector<uint32_t> group_written;
+  // Set by the K-nearest solve after a metric's first group: that group's merge filled K-th labels to prune
+  // against and put every field value it read back to FAR (nearest_bones_merge.comp), so the next group
+  // starts from the fields as they are. Unset: the fields are made anew and no K-th label is read.
+  bool continued = false;
   const ComputePipeline *relax_plain = nullptr, *relax_pruned = nullptr;  // made on first use (relax())
   const ComputePipeline *mark = nullptr, *finalize = nullptr, *init = nullptr, *seed = nullptr;
   Buffer slot_class, brick_class, neighbor, control, costs_buf, lists, stamps, visits, dist, seeds;
@@ -226,10 +223,11 @@ struct Solver {
   }
 
   // Records the group's start: bone 0's field from the slot classes, copied to the other bones of the
-  // group (unless at_start: the fields are at their start already), the stamps cleared, the sources set to 0.
+  // group (unless `continued`: the fields are at their start already), the stamps cleared, the sources set
+  // to 0.
   void record_start(CommandRecorder& rec, uint32_t count, size_t seed_slots) {
     const uint64_t dist_bytes = uint64_t(count) * stride * 4;
-    if (!at_start) {
+    if (!continued) {
       rec.dispatch(*init, {BufferRange(dist, 0, stride * 4), slot_class}, InitPush{uint32_t(stride)}, stride);
       rec.barrier();
       for (uint32_t b = 1; b < count; ++b) rec.copy(dist, dist, stride * 4, 0, b * stride * 4);
@@ -240,20 +238,6 @@ struct Solver {
       rec.dispatch(*seed, {BufferRange(dist, 0, dist_bytes), seeds}, SeedPush{uint32_t(seed_slots)}, seed_slots);
       rec.barrier();
     }
-  }
-
-  // The entries (place * bricks + brick) the last group's passes wrote, ascending: those of its first
-  // active list and every one a pass listed (its stamp is set). No other brick was written: a pass writes
-  // only the bricks it lists, and the sources lie in the first list's bricks.
-  std::vector<uint32_t> written_entries(uint32_t count) const {
-    const std::vector<uint32_t> stamp = stamps.download_vector<uint32_t>(uint64_t(count) * layout.bricks);
-    std::vector<uint8_t> listed(stamp.size(), 0);
-    for (size_t e = 0; e < stamp.size(); ++e) listed[e] = stamp[e] != 0;
-    for (uint32_t e : first_entries) listed[e] = 1;
-    std::vector<uint32_t> out;
-    for (size_t e = 0; e < listed.size(); ++e)
-      if (listed[e]) out.push_back(uint32_t(e));
-    return out;
   }
 
   // Runs passes in batches (each batch one submission, its list lengths read back once) until no brick
@@ -271,7 +255,7 @@ struct Solver {
                         uint32_t(uint64_t(group_size) * nbricks),
                         local_iterations,
                         bounds,
-                        prune ? 1u : 0u};
+                        continued ? 1u : 0u};
     while (current > 0) {
       rec.timestamp();
       for (uint32_t k = 0; k < batch; ++k) {
@@ -320,7 +304,6 @@ struct Solver {
     record_start(rec, count, seed_slots);
     if (n0 == 0) rec.submit_and_wait();  // no bone of the group has a source: only the fill
     run_passes(rec, count, n0, bounds);
-    if (list_written) group_written = written_entries(count);
     const uint32_t* ctl = control_words();
     stats.brick_visits += ctl[kCtrlVisitsTotal] + (uint64_t(ctl[kCtrlVisitsTotal + 1]) << 32) + n0;
     stats.voxel_updates += ctl[kCtrlUpdatesTotal] + (uint64_t(ctl[kCtrlUpdatesTotal + 1]) << 32);

@@ -86,7 +86,6 @@ struct NearestSolver {
     merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
     solver.bone_ids = ob.ids;
-    solver.list_written = true;
     solver.kth_d = &kth_d;
     solver.kth_b = &kth_b;
   }
@@ -99,14 +98,18 @@ struct NearestSolver {
     return o;
   }
 
-  // The compact voxels of the bricks that the last group's passes wrote (Solver::group_written), ascending,
-  // and where each chunk's part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by
-  // the group: everything else is still FAR. Compact voxels are numbered brick by brick in slot order
-  // (traversal_graph.hpp), so listing the bricks in order lists them ascending.
-  std::vector<uint32_t> reached_voxels(std::vector<uint32_t>& starts) const {
+  // The compact voxels of the bricks that the last group's passes wrote (a bone's sources' bricks and
+  // their neighbours, and every brick a pass listed: its stamp is set), ascending, and where each chunk's
+  // part starts (chunk c: [starts[c], starts[c + 1])). No other voxel was reached by the group: the passes
+  // write only the bricks they list, and everything else is still FAR. Compact voxels are numbered brick
+  // by brick in slot order (traversal_graph.hpp), so listing the bricks in order lists them ascending.
+  std::vector<uint32_t> reached_voxels(uint32_t count, std::vector<uint32_t>& starts) const {
     const uint32_t nbricks = solver.layout.bricks;
+    const std::vector<uint32_t> stamp = solver.stamps.download_vector<uint32_t>(uint64_t(count) * nbricks);
     std::vector<uint8_t> brick(nbricks, 0);
-    for (uint32_t e : solver.group_written) brick[e % nbricks] = 1;
+    for (uint32_t e = 0; e < stamp.size(); ++e)
+      if (stamp[e] != 0) brick[e % nbricks] = 1;
+    for (uint32_t e : solver.first_entries) brick[e % nbricks] = 1;
     const std::vector<int32_t>& compact_of_slot = solver.graph.compact_of_slot;
     std::vector<uint32_t> out;
     out.reserve(size_t(std::count(brick.begin(), brick.end(), 1)) * kBrickVoxels);
@@ -125,7 +128,7 @@ struct NearestSolver {
   // FAR, their start for the next group (shaders/nearest_bones_merge.comp).
   void merge_group(size_t f, uint32_t count) {
     std::vector<uint32_t> starts;
-    const std::vector<uint32_t> reached = reached_voxels(starts);
+    const std::vector<uint32_t> reached = reached_voxels(count, starts);
     if (reached.empty()) return;
     merged.upload(reached);
     ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
@@ -154,8 +157,7 @@ struct NearestSolver {
     }
     for (size_t f = first; f < end; f += solver.group_size) {
       const uint32_t count = uint32_t(std::min<size_t>(solver.group_size, end - f));
-      solver.prune = f != first;     // the first group's K-th labels are all empty: none is read
-      solver.at_start = f != first;  // each merge puts the fields it read back to FAR
+      solver.continued = f != first;  // the first group makes its fields; its K-th labels are all empty
       solver.solve_group(f, count);
       merge_group(f, count);
     }
