@@ -41,13 +41,15 @@ layout(std430, binding = 4) readonly buffer Neighbors { int brick_neighbor[]; };
 layout(std430, binding = 5) readonly buffer Lists { uint lists[]; };  // [2][list_capacity]: bone * nbricks + brick
 layout(std430, binding = 6) buffer Control { uint control[]; };
 layout(std430, binding = 7) writeonly buffer Visits { uint visits[]; };  // [list position]: VISIT_* flags
-// Pruning (PRUNE = 1, the K-nearest solve of src/gpu/nearest_bones_gpu.cpp): per slot the K-th best label
-// (distance, bone) of the bones solved before; a voxel is not lowered to a value with K labels ahead of it
-// (src/cpu/nearest_bones_pruned.hpp says why the K nearest stay exact). The bone's id is costs[bounds + bone].w.
+// Pruning (PRUNE = 1, the K-nearest solve of src/gpu/nearest_bones_gpu.cpp): per slot the distance of the
+// K-th best label of the bones solved before; a voxel is not lowered to a value above it (K labels are then
+// ahead of it; src/cpu/nearest_bones_pruned.hpp says why the K nearest stay exact). A value equal to it is
+// let through whatever the bones' order of ties: that prunes less than the exact (distance, bone) test, never
+// more, so the labels stay exact (the merge keeps the K best by the full order), and it saves reading the
+// K-th label's bone: one word per voxel less per visit. One word per slot, so that it fits a binding wherever
+// a bone's field does.
 layout(constant_id = 1) const uint PRUNE = 0;
-// Two arrays of one word per slot, so that each fits a binding wherever a bone's field does.
 layout(std430, binding = 8) readonly buffer KthD { uint kth_d[]; };  // [slot]
-layout(std430, binding = 9) readonly buffer KthB { uint kth_b[]; };  // [slot]
 
 #include "anatomic_distance_pass.glsl"
 
@@ -74,17 +76,12 @@ void main() {
     [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) cv[v] = brick_cost;
   }
 
-  // With PRUNE, the largest value each voxel may take: (d, bone_id) is ahead of the K-th label (kd, kb) iff
-  // d < kd, or d == kd and bone_id < kb (an empty row holds (UNREACHED, NO_LABEL): no limit; kd - 1 may wrap
-  // to no limit where kd = 0, which only prunes less).
+  // With PRUNE, the largest value each voxel may take: the K-th label's distance (an empty row's is
+  // UNREACHED: no limit).
   uint lim[BRICK_VOXELS];
   [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) lim[v] = 0xFFFFFFFFu;
   if (PRUNE != 0 && pc.prune != 0) {
-    const uint bone_id = costs[pc.lower_bounds + bone].w;
-    [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) {
-      const uint slot = brick * BRICK_VOXELS + uint(v), kd = kth_d[slot];
-      lim[v] = bone_id < kth_b[slot] ? kd : kd - 1u;
-    }
+    [[unroll]] for (int v = 0; v < BRICK_VOXELS; ++v) lim[v] = kth_d[brick * BRICK_VOXELS + uint(v)];
   }
 
   uint improved_lo = 0, improved_hi = 0;  // bit v: voxel v lowered in this visit

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "cpu/nearest_bones.hpp"
 #include "cpu/nearest_bones_pruned.hpp"
+#include "cpu/pruning_order.hpp"
 #include "test_bundled_problem.hpp"
 #include "test_meshes.hpp"
 #include "test_random_problem.hpp"
@@ -173,14 +174,14 @@ TEST_CASE("nearest bones: the pruned solve equals the reference on every bundled
   }
 }
 
-TEST_CASE("nearest bones: the pruning order is a permutation that starts at the middle", "[distance][nearest]") {
+TEST_CASE("nearest bones: the pruning order is a permutation, bones without sources last", "[distance][nearest]") {
   std::mt19937 rng(9);
   const RandomCase c = random_case(rng, 10);
   DistanceProblem p = random_problem(rng, c, 26, 9, 1);
   p.sources[4].clear();  // a bone with no source goes last
   std::vector<uint32_t> group(9);
   for (uint32_t b = 0; b < 9; ++b) group[b] = b;
-  std::vector<uint32_t> order = pruning_order(p, group);
+  std::vector<uint32_t> order = pruning_order(p, group, 3);
   CHECK(order.back() == 4);
   std::sort(order.begin(), order.end());
   CHECK(order == group);

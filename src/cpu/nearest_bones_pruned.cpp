@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "cpu/pruning_order.hpp"
 
 namespace aiw {
 namespace {
@@ -171,35 +172,13 @@ class WorkerPool {
 
 }  // namespace
 
-std::vector<uint32_t> pruning_order(const DistanceProblem& p, const std::vector<uint32_t>& group) {
-  const TraversalGraph& g = *p.graph;
-  std::vector<glm::dvec3> centre(group.size(), glm::dvec3(0));
-  glm::dvec3 mid(0);
-  size_t with = 0;
-  for (size_t i = 0; i < group.size(); ++i) {
-    const auto& src = p.sources[group[i]];
-    if (src.empty()) continue;
-    for (uint32_t s : src) centre[i] += glm::dvec3(g.coord_of(s)) / double(src.size());
-    mid += centre[i];
-    ++with;
-  }
-  mid /= double(std::max<size_t>(with, 1));
-  std::vector<std::pair<double, size_t>> by_gap;  // (distance of the centre from the middle, position)
-  for (size_t i = 0; i < group.size(); ++i)
-    by_gap.emplace_back(p.sources[group[i]].empty() ? HUGE_VAL : glm::length(centre[i] - mid), i);
-  std::sort(by_gap.begin(), by_gap.end());
-  std::vector<uint32_t> order;
-  for (const auto& [gap, i] : by_gap) order.push_back(group[i]);
-  return order;
-}
-
 namespace {
 
 // The K best labels of every voxel among the bones of `group` (nearest_bones_pruned_in_group's, as rows).
 Rows solve_group_rows(const DistanceProblem& p, const std::vector<uint32_t>& group, int k, int threads,
                       const NearestProgress& progress) {
   check_metric_group(p, group, k);
-  const std::vector<uint32_t> order = pruning_order(p, group);
+  const std::vector<uint32_t> order = pruning_order(p, group, k);
   Rows rows(p.graph->size(), k);
   WorkerPool pool(p, p.class_costs[group[0]]);
   std::mutex insert_mutex;

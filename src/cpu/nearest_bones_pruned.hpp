@@ -17,11 +17,9 @@
 //
 // So the result depends neither on the bone order nor on which finished labels a worker saw; the order only
 // decides how much is pruned.
-// Bones are taken from the inside out: by the distance of their sources' centre from the middle of all
-// centres, so that the first K bones (which nothing can prune) are the central ones, near most of the body,
-// and each later bone stops a short way past the region it owns. Measured at resolution 160, K = 8
-// (labels settled per voxel, against 48 for every bone): Farmer 12.1 inside-out, 13.6 in joint order, 19.2 in
-// farthest-point order (extremities first: their K-th labels are far from most voxels).
+// Bones are taken in the order of pruning_order.hpp: each next bone the one estimated to bring the sampled
+// voxels' K nearest labels closest, so that every voxel soon has K near labels and later bones stop a short
+// way past the region they own.
 // Bones of different metric groups do not prune each other (the argument does not cross metrics); the
 // groups' K best are merged per voxel as in nearest_bones.
 #pragma once
@@ -50,9 +48,5 @@ NearestBones nearest_bones_pruned(const DistanceProblem& problem, int k, int thr
 // are freed once read, so the solve holds one group's rows and the rows at `at`, not every voxel's twice.
 NearestBones nearest_bones_pruned_at(const DistanceProblem& problem, int k, int threads, const std::vector<int32_t>& at,
                                      std::vector<int64_t>& reached, const NearestProgress& progress = {});
-
-// The order bones of `group` are solved in: by the distance of the centre of their source voxels from the
-// mean of those centres, nearest first (ties by group position); bones without sources last.
-std::vector<uint32_t> pruning_order(const DistanceProblem& problem, const std::vector<uint32_t>& group);
 
 }  // namespace aiw

@@ -29,10 +29,10 @@ DistanceNeed distance_need(uint64_t bricks, int labels_k) {
   DistanceNeed n{field, 2 * field + bricks * (4 + 27 * 4 + 2 * 4 + 4 + 4), 0};
   if (labels_k > 0) {
     // nearest_bones_gpu.cpp, NearestSolver: K - 1 more fields in a group of K bones (and their lists, stamps
-    // and visit flags), rows of K distance and K bone words per voxel, the K-th label's two words per slot,
+    // and visit flags), rows of K distance and K bone words per voxel, the K-th label's distance per slot,
     // the slot of every voxel and the list of the voxels a group reached (at most one word per voxel each)
     const uint64_t k = uint64_t(labels_k), slots = bricks * kVoxelBrickVoxels;
-    n.labels = 2 * slots * k * 4 + 2 * slots * 4;
+    n.labels = 2 * slots * k * 4 + slots * 4;
     n.total += (k - 1) * (field + bricks * (2 * 4 + 4 + 4)) + n.labels + 2 * slots * 4;
   }
   return n;

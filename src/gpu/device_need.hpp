@@ -32,8 +32,8 @@ uint64_t estimate_bricks(const GridSpec& grid, const TriMesh& skin);
 // binding (one bone's field) and the total (mirrors the allocations of gpu/anatomic_distance_gpu.cpp).
 // With `labels_k` > 0 (--candidates K, gpu/nearest_bones_gpu.hpp) also the K-nearest solve's: the fields of a
 // group of K bones, the K labels (two words) of every voxel, counted as every slot of the bricks (the
-// traversable voxels are not known before voxelizing; at most that many), each slot's K-th label, and the
-// voxels' slots. The label rows are bound one chunk of voxels at a time, so they add no binding.
+// traversable voxels are not known before voxelizing; at most that many), each slot's K-th label's distance,
+// and the voxels' slots. The label rows are bound one chunk of voxels at a time, so they add no binding.
 struct DistanceNeed {
   uint64_t binding = 0, total = 0;
   uint64_t labels = 0;  // of the total: the K-nearest solve's label rows and K-th labels

@@ -81,12 +81,10 @@ struct Solver {
   BrickLayout layout;
   uint64_t stride = 0;  // slots per bone
   uint32_t group_size = 0;
-  // Pruning (nearest_bones_gpu.cpp): per slot the K-th best finished label (distance, bone) of the bones
-  // solved before; the relaxation then does not lower a voxel to a value that K labels are ahead of
-  // (nearest_bones_pruned.hpp). Null: no pruning. bone_ids: the bone index each of the problem's bones
-  // compares with (empty: its own index).
-  const Buffer *kth_d = nullptr, *kth_b = nullptr;
-  std::vector<uint32_t> bone_ids;
+  // Pruning (nearest_bones_gpu.cpp): per slot the distance of the K-th best finished label of the bones
+  // solved before; the relaxation then does not lower a voxel to a value above it (nearest_bones_pruned.hpp).
+  // Null: no pruning.
+  const Buffer* kth_d = nullptr;
   // The last group's first active list (bone * bricks + brick): its sources' bricks and their neighbours.
   std::vector<uint32_t> first_entries;
   // Set by the K-nearest solve after a metric's first group: that group's merge filled K-th labels to prune
@@ -154,7 +152,7 @@ struct Solver {
     if (!p) {
       std::vector<uint32_t> spec = {uint32_t(neighbors)};
       if (kth_d) spec.push_back(1u);
-      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 10, sizeof(PassPush), spec);
+      p = &ctx.pipeline(shaders::anatomic_distance_relax(), 9, sizeof(PassPush), spec);
       check_group_size(*p);
     }
     return *p;
@@ -162,8 +160,8 @@ struct Solver {
 
   uint32_t* control_words() const { return static_cast<uint32_t*>(control.mapped()); }
 
-  // Step costs (uvec4 per bone and class), then per bone the cheapest step of each kind and its bone id
-  // (w), for bones [first, first + count). Returns the index of bone 0's cheapest steps (the passes' lower_bounds).
+  // Step costs (uvec4 per bone and class, w unused), then per bone the cheapest step of each kind, for bones
+  // [first, first + count). Returns the index of bone 0's cheapest steps (the passes' lower_bounds).
   uint32_t upload_costs(size_t first, uint32_t count) {
     const size_t bounds = size_t(count) * layout.classes;
     std::vector<uint32_t> cost_words((bounds + count) * 4, 0);
@@ -175,7 +173,6 @@ struct Solver {
           cost_words[(size_t(b) * layout.classes + c) * 4 + k] = x;
           cost_words[(bounds + b) * 4 + k] = std::min(cost_words[(bounds + b) * 4 + k], x);
         }
-      cost_words[(bounds + b) * 4 + 3] = bone_ids.empty() ? uint32_t(first + b) : bone_ids[first + b];
     }
     costs_buf.upload(cost_words);
     return uint32_t(bounds);
@@ -265,10 +262,9 @@ struct Solver {
         const uint64_t args = (kCtrlArgs + 3 * parity) * 4;
         const BufferRange field(dist, 0, dist_bytes);
         const Buffer& kd = kth_d ? *kth_d : slot_class;  // unread without pruning
-        const Buffer& kb = kth_b ? *kth_b : slot_class;
         rec.dispatch_indirect(relax(),
-                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kd, kb},
-                              push, control, args);
+                              {field, slot_class, brick_class, costs_buf, neighbor, lists, control, visits, kd}, push,
+                              control, args);
         rec.barrier();
         rec.dispatch_indirect(*mark, {field, costs_buf, neighbor, lists, stamps, control, visits}, push, control, args);
         rec.barrier();

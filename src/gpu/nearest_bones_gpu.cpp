@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "cpu/nearest_bones_pruned.hpp"
+#include "cpu/pruning_order.hpp"
 #include "gpu/distance_solver.hpp"
 
 namespace aiw {
@@ -14,7 +15,7 @@ namespace {
 constexpr uint32_t kMergeRowInRegisters = 8;  // ROW_MAX of nearest_bones_merge.comp
 
 struct MergePush {
-  uint32_t count, bones, stride, k, first, offset, len;
+  uint32_t count, bones, stride, k, first, offset, len, empty;
 };
 struct RowSamplePush {
   uint32_t count, k, first, voxels;
@@ -40,7 +41,7 @@ OrderedBones ordered_bones(const DistanceProblem& p) {
   out.problem.neighbors = p.neighbors;
   for (const auto& group : bones_by_metric(p)) {
     const size_t first = out.ids.size();
-    for (uint32_t b : pruning_order(p, group)) {
+    for (uint32_t b : pruning_order(p, group, p.candidates)) {
       out.ids.push_back(b);
       out.problem.class_costs.push_back(p.class_costs[b]);
       out.problem.sources.push_back(p.sources[b]);
@@ -65,29 +66,27 @@ struct NearestSolver {
   detail::Solver solver;
   uint64_t voxels;
   const ComputePipeline* merge;
-  uint64_t chunk;                                   // compact voxels per binding of the rows (chunk_voxels)
-  Buffer labels, kth_d, kth_b, slots, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
+  uint64_t chunk;                            // compact voxels per binding of the rows (chunk_voxels)
+  Buffer labels, kth_d, slots, ids, merged;  // labels: [voxel * k + i] = (distance, bone) words
+  std::vector<uint32_t> bone_ids;            // per reordered bone: its index in the labels (the caller's)
 
   NearestSolver(VulkanContext& c, const OrderedBones& ob, int kk, GpuDistanceStats& stats,
                 const GpuDistanceOptions& options)
       : ctx(c), k(uint32_t(kk)), solver(c, ob.problem, stats, with_group(options, kk)),
-        voxels(ob.problem.graph->size()) {
+        voxels(ob.problem.graph->size()), bone_ids(ob.ids) {
     const uint64_t row_bytes = voxels * k * 8;
     chunk = chunk_voxels(ctx.info().max_storage_buffer_range, k, voxels);
     if (options.label_chunk_voxels) chunk = std::min(chunk, std::max<uint64_t>(1024, options.label_chunk_voxels));
-    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 7, sizeof(MergePush),
+    merge = &ctx.pipeline(shaders::nearest_bones_merge(), 6, sizeof(MergePush),
                           {k <= kMergeRowInRegisters ? k : 0u});  // ROW
     labels = Buffer(ctx, row_bytes, MemoryUse::DeviceLocal, "K nearest labels");
-    // The K-th labels as two arrays of one word per slot, so that each fits a binding as a bone's field does.
-    kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: distance");
-    kth_b = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label per slot: bone");
+    // The K-th labels' distances, one word per slot, so that they fit a binding as a bone's field does.
+    kth_d = Buffer(ctx, solver.stride * 4, MemoryUse::DeviceLocal, "K-th best label's distance per slot");
     slots = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "slots of the compact voxels");
     slots.upload(solver.layout.slot_of_compact);
     merged = Buffer(ctx, voxels * 4, MemoryUse::DeviceLocal, "voxels a group of bones reached");
     ids = Buffer(ctx, uint64_t(solver.group_size) * 4, MemoryUse::DeviceLocal, "bone ids of a group");
-    solver.bone_ids = ob.ids;
     solver.kth_d = &kth_d;
-    solver.kth_b = &kth_b;
   }
 
   // The label rows of compact voxels [first, first + n) as one binding.
@@ -131,7 +130,7 @@ struct NearestSolver {
     const std::vector<uint32_t> reached = reached_voxels(count, starts);
     if (reached.empty()) return;
     merged.upload(reached);
-    ids.upload(std::vector<uint32_t>(solver.bone_ids.begin() + long(f), solver.bone_ids.begin() + long(f + count)));
+    ids.upload(std::vector<uint32_t>(bone_ids.begin() + long(f), bone_ids.begin() + long(f + count)));
     CommandRecorder rec(ctx);
     for (size_t c = 0; c + 1 < starts.size(); ++c) {
       const uint32_t n = starts[c + 1] - starts[c];
@@ -139,8 +138,10 @@ struct NearestSolver {
       const uint64_t first = uint64_t(c) * chunk, len = std::min(chunk, voxels - first);
       rec.dispatch(*merge,
                    {BufferRange(solver.dist, 0, uint64_t(count) * solver.stride * 4), slots, merged, ids,
-                    rows(first, len), kth_d, kth_b},
-                   MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len)}, n);
+                    rows(first, len), kth_d},
+                   MergePush{n, count, uint32_t(solver.stride), k, uint32_t(first), starts[c], uint32_t(len),
+                             solver.continued ? 0u : 1u},
+                   n);
     }
     rec.submit_and_wait();
   }
@@ -152,7 +153,6 @@ struct NearestSolver {
       static_assert(kUnreached == kNoLabel);
       rec.fill(labels, kUnreached);  // every label (UNREACHED, NO_LABEL): empty rows
       rec.fill(kth_d, kUnreached);   // the empty row's last label
-      rec.fill(kth_b, kNoLabel);
       rec.submit_and_wait();
     }
     for (size_t f = first; f < end; f += solver.group_size) {

@@ -2,11 +2,12 @@
 // reference nearest_bones, src/cpu/nearest_bones.hpp), with the same labels, exactly (==).
 //
 // Method: the brick relaxation of anatomic_distance_gpu.hpp over groups of bones, metric group after metric
-// group (bones with identical step costs; each in the farthest-point order of pruning_order), with every
+// group (bones with identical step costs; each in the order of src/cpu/pruning_order.hpp), with every
 // voxel's K best labels (distance, bone) kept on the device. After each group of bones,
-// shaders/nearest_bones_merge.comp adds their fields to the rows and records each voxel's K-th best label;
-// the next groups' relaxation (shaders/anatomic_distance_relax.comp with PRUNE) does not lower a voxel to a
-// value that K labels are ahead of. Every value is the length of a real path, and a bone among a voxel's K
+// shaders/nearest_bones_merge.comp adds their fields to the rows and records the distance of each voxel's
+// K-th best label; the next groups' relaxation (shaders/anatomic_distance_relax.comp with PRUNE) does not
+// lower a voxel to a value above it (a value equal to it passes: that prunes a little less than the CPU's
+// (distance, bone) test and keeps the labels the same). Every value is the length of a real path, and a bone among a voxel's K
 // nearest is among the K nearest of every voxel on its shortest path there, so that path is never pruned
 // and the bone arrives with its exact distance (src/cpu/nearest_bones_pruned.hpp); the rows end as the K
 // smallest (D_b(v), b), whatever order the device ran the updates in. Metric groups do not prune each other;
