@@ -4,7 +4,8 @@
 // bone of the group that reached the voxel (a value below FAR: the length of a real path) offers
 // (distance, bone id); the row keeps the K smallest in (distance, bone) order, sorted, (UNREACHED,
 // NO_LABEL) in empty slots, and the distance of the voxel's K-th best is copied to kth_d at its slot for the
-// next groups' pruning (written only when the row changed; it starts as the empty row's). Each
+// next groups' pruning (the register path writes it only when the row changed; it starts as the empty
+// row's). Each
 // field's value read is set back to FAR, so that the next group starts from fields at their start without
 // making them anew (the listed voxels are every traversable voxel any bone of the group wrote; the others
 // never left their start). The host binds the rows one chunk of voxels at a time (so they need not fit one
@@ -13,11 +14,11 @@
 // With ROW (a specialization constant: K when it is at most ROW_MAX, else 0) the row is kept in
 // registers and each offer is inserted by an unrolled pass of compare-and-swap steps, the same sorted
 // row as the insertion into memory below (labels are distinct: one per bone); it is written back only
-// when an offer entered it. A voxel no bone of the group reached (all its values FAR: most voxels of the
-// listed bricks after the first groups) reads only those values and writes nothing; with pc.empty (the
-// metric's first group) the rows are known to be empty and are not read.
+// when an offer entered it. A listed voxel that no bone of the group reached (all its values FAR: the
+// pruned passes stopped short of it in its brick) reads only those values and writes nothing; with
+// pc.empty (the metric's first group) the rows are known to be empty and are not read.
 //
-// Loop limit: bones (at most 64) x K (at most MAX_CANDIDATES_GPU) iterations per invocation.
+// Loop limit: bones (at most 64) x (K + 1) (K at most MAX_CANDIDATES_GPU) iterations per invocation.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require

@@ -187,6 +187,40 @@ TEST_CASE("nearest bones: the pruning order is a permutation, bones without sour
   CHECK(order == group);
 }
 
+TEST_CASE("nearest bones: the pruning order follows the body's volume, not the bones' middle", "[distance][nearest]") {
+  // A thick block (x 1..20, 5 x 5 voxels across) with a thin tail (x 21..40, one voxel), and four bones on
+  // the axis at x = 5, 15, 25, 35 (group positions 0..3): their centres' middle is x = 20, but most voxels
+  // lie in the block.
+  const GridSpec grid = test::unit_grid(glm::ivec3(42, 7, 7));
+  std::vector<VoxelClass> cls(size_t(grid.count()), VoxelClass::Exterior);
+  for (int64_t i = 0; i < grid.count(); ++i) {
+    const glm::ivec3 c = grid.coord(i);
+    const bool block = c.x >= 1 && c.x <= 20 && c.y >= 1 && c.y <= 5 && c.z >= 1 && c.z <= 5;
+    const bool tail = c.x >= 21 && c.x <= 40 && c.y == 3 && c.z == 3;
+    if (block || tail) cls[size_t(i)] = VoxelClass::Interior;
+  }
+  MuscleClasses classes;
+  const TraversalGraph g = build_traversal_graph(grid, cls, {}, classes);
+  DistanceProblem p;
+  p.graph = &g;
+  p.neighbors = 26;
+  for (int x : {5, 15, 25, 35}) {
+    p.class_costs.push_back(class_step_costs(classes, {0.0}));
+    p.sources.push_back({uint32_t(g.compact_in_grid({x, 3, 3}))});
+  }
+  const std::vector<uint32_t> group = {0, 1, 2, 3};
+  // K = 1: first the bone nearest most of the body (x = 15), then the one that brings the most voxels'
+  // nearest closer: x = 5, in the block (by the middle of the bones it would be x = 25).
+  const std::vector<uint32_t> order = pruning_order(p, group, 1);
+  REQUIRE(order.size() == 4);
+  CHECK(order[0] == 1);
+  CHECK(order[1] == 0);
+  CHECK(pruning_order(p, group, 1) == order);  // deterministic
+  // With K = 2 the first two are the two nearest the whole body: the same two.
+  const std::vector<uint32_t> order2 = pruning_order(p, group, 2);
+  CHECK(std::vector<uint32_t>(order2.begin(), order2.begin() + 2) == std::vector<uint32_t>{1, 0});
+}
+
 TEST_CASE("nearest bones: the pruned solve read at some voxels equals the full rows there, with the same counts",
           "[distance][nearest]") {
   std::mt19937 rng(41);
