@@ -64,12 +64,18 @@ std::vector<size_t> middle_rank(const std::vector<std::vector<glm::vec3>>& point
   return rank;
 }
 
-// How much adding a bone at distances `d` lowers the sum of the samples' K nearest chosen distances, whose
-// K-th (largest) is `kth`.
-double gain_of(const std::vector<float>& d, const std::vector<float>& kth) {
-  double gain = 0;
-  for (size_t s = 0; s < d.size(); ++s) gain += std::max(0.0f, kth[s] - d[s]);
-  return gain;
+// What adding a bone at distances `d` gains, compared in this order: how much it lowers the sum of the
+// samples' K-th nearest chosen distances (`nearest`: per sample its K nearest, ascending), then how much it
+// lowers the sum of all K of them (the only gain while fewer than K bones are chosen: a missing one is the cap).
+std::pair<double, double> gain_of(const std::vector<float>& d, const std::vector<float>& nearest, size_t k) {
+  double kth_gain = 0, sum_gain = 0;
+  for (size_t s = 0; s < d.size(); ++s) {
+    const float kth = nearest[s * k + k - 1], before = k >= 2 ? nearest[s * k + k - 2] : 0.0f;
+    if (d[s] >= kth) continue;
+    kth_gain += kth - std::max(d[s], before);  // the new K-th is the larger of d and the old (K-1)-th
+    sum_gain += kth - d[s];
+  }
+  return {kth_gain, sum_gain};
 }
 
 }  // namespace
@@ -81,17 +87,16 @@ std::vector<uint32_t> pruning_order(const DistanceProblem& p, const std::vector<
   const std::vector<size_t> rank = middle_rank(points);
   const size_t samples = n ? dist[0].size() : 0;
   const float cap = glm::length(glm::vec3(p.graph->spec.dims));  // no straight-line distance in the grid is longer
-  // Per sample its K nearest chosen distances, ascending (cap for each not chosen yet), and the K-th apart.
-  std::vector<float> nearest(samples * kk, cap), kth(samples, cap);
+  std::vector<float> nearest(samples * kk, cap);                 // per sample its K nearest chosen distances, ascending
   std::vector<char> used(n, 0);
   for (size_t i = 0; i < n; ++i) used[i] = points[i].empty();  // they reach nothing: solved last
   std::vector<uint32_t> order;
   for (;;) {
     size_t pick = n;
-    double pick_gain = 0;
+    std::pair<double, double> pick_gain;
     for (size_t i = 0; i < n; ++i) {
       if (used[i]) continue;
-      const double gain = gain_of(dist[i], kth);
+      const std::pair<double, double> gain = gain_of(dist[i], nearest, kk);
       if (pick == n || gain > pick_gain || (gain == pick_gain && rank[i] < rank[pick])) pick = i, pick_gain = gain;
     }
     if (pick == n) break;
@@ -99,12 +104,11 @@ std::vector<uint32_t> pruning_order(const DistanceProblem& p, const std::vector<
     order.push_back(group[pick]);
     for (size_t s = 0; s < samples; ++s) {
       const float d = dist[pick][s];
-      if (d >= kth[s]) continue;
       float* row = &nearest[s * kk];
+      if (d >= row[kk - 1]) continue;
       size_t j = kk - 1;
       for (; j > 0 && row[j - 1] > d; --j) row[j] = row[j - 1];
       row[j] = d;
-      kth[s] = row[kk - 1];
     }
   }
   for (size_t i = 0; i < n; ++i)

@@ -9,12 +9,13 @@
 
 namespace aiw {
 
-// Bones of `group` in the order that keeps every voxel's K nearest found so far close to it, estimated on a
-// sample of the graph's voxels with straight-line distances to (a sample of) each bone's source voxels:
-// each next bone is the one that lowers most the sum over the sampled voxels of their K nearest chosen
-// distances (a missing one counts as the grid's diagonal). With K = 1 this is the greedy k-median. Ties
-// go to the bone whose sources' centre is nearest the middle of all of them, then to the group position;
-// bones without sources last. Deterministic.
+// Bones of `group` in the order that keeps every voxel's K-th nearest found so far (what prunes) close to it,
+// estimated on a sample of the graph's voxels with straight-line distances to (a sample of) each bone's source
+// voxels: each next bone is the one that lowers most the sum over the sampled voxels of their K-th nearest
+// chosen distance; on a tie (as for the first K - 1 bones, which complete no voxel's K) the one that lowers
+// most the sum of all K nearest (a missing one counts as the grid's diagonal), so the first K are a greedy
+// k-median of the body. Then the bone whose sources' centre is nearest the middle of all of them, then the
+// group position; bones without sources last. Deterministic.
 std::vector<uint32_t> pruning_order(const DistanceProblem& problem, const std::vector<uint32_t>& group, int k);
 
 }  // namespace aiw
