@@ -2,7 +2,7 @@
 # Issue #12 item 2 on lavapipe and the CPU: the distance stage of two aiw_bench binaries run in turn, three
 # rounds per model and resolution (the VM's speed drifts by tens of percent over minutes, so only runs made
 # side by side are compared). BASE: aiw_bench built from 5a5e8a6 (this session's start); NEW: this tree's
-# (f2b450e), with --candidates auto (K = 4) and with --candidates 0 (every bone's field, the same grid).
+# (c52310c; the first run, in first-f2b450e/, was of f2b450e), with --candidates auto (K = 4) and with --candidates 0 (every bone's field, the same grid).
 # DEVICE=gpu (lavapipe here) or cpu. Writes ab-*.json here and prints one line per run; table.py makes the
 # tables.
 set -euo pipefail

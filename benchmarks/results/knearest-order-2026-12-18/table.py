@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tables of interleaved.sh's runs: per model and resolution the distance stage of each binary (3 rounds),
-the medians of the per-round ratios, and the relaxation's counts of the new code (one run: they do not
-vary). Usage: table.py gpu|cpu"""
+the medians of the per-round ratios, and (gpu) the values the relaxation lowered in round 1 of each binary
+(they vary by about 1 % from run to run). Usage: table.py gpu|cpu"""
 import json, os, statistics, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
