@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Tables of interleaved.sh's runs: per model and resolution the distance stage of each binary (3 rounds),
 the medians of the per-round ratios, and (gpu) the values the relaxation lowered in round 1 of each binary
-(they vary by about 1 % from run to run). Usage: table.py gpu|cpu"""
+(they vary by about 1 % from run to run). Usage: table.py gpu|cpu [DIR] (DIR: where the runs are, by default
+this folder; first-f2b450e/ holds the first run)"""
 import json, os, statistics, sys
 
-here = os.path.dirname(os.path.abspath(__file__))
 device = sys.argv[1] if len(sys.argv) > 1 else "gpu"
+here = sys.argv[2] if len(sys.argv) > 2 else os.path.dirname(os.path.abspath(__file__))
 names = ["base", "new", "new-all"]
 cases = [("Farmer", 384), ("Farmer", 512), ("Swat", 384), ("Swat", 512), ("Witch", 384), ("Witch", 512),
          ("Medieval", 384), ("Medieval", 512), ("RobotExpressive", 384)]
