@@ -8,8 +8,8 @@
 # runs aiw_bench on both paths:
 #   1. CesiumMan and Fox (GVB) at 256, 384, 768 and 1024  -> $OUT/bench.md, $OUT/bench.json
 #   2. the shoulder with its anatomy (AIW) at 256 and 512 -> $OUT/bench-aiw.md, $OUT/bench-aiw.json
-#   3. the 49-joint Farmer at 384 and 512, every bone (--candidates 0) and the 8 nearest (--candidates 8)
-#      -> $OUT/bench-k0.*, bench-k8.*, and bench-k.md (the two side by side)
+#   3. the 49-joint Farmer at 384 and 512, every bone (--candidates 0) and the default K nearest
+#      (--candidates auto: K = 4) -> $OUT/bench-k0.*, bench-kauto.*, and bench-k.md (the two side by side)
 # plus $OUT/device.txt (aiw version, Vulkan devices) and $OUT/log.txt ($OUT defaults to ./out). Each
 # part writes its files as soon as it ends, so a run cut short keeps what finished.
 # Tested end to end on lavapipe: AIW_DEVICE_CHECK_RES, AIW_DEVICE_CHECK_AIW_RES, AIW_DEVICE_CHECK_K_RES and
@@ -66,11 +66,11 @@ echo "device_check: GVB part done at $(( $(date +%s) - start )) s"
 echo "device_check: AIW part done at $(( $(date +%s) - start )) s"
 # 3. The K nearest bones (--candidates, issue #12 item 2) against every bone's field, on the 49-joint
 #    humanoid, on both paths (the Vulkan K-nearest kernel: src/gpu/nearest_bones_gpu.hpp).
-for k in 0 8; do
+for k in 0 auto; do
   "$build/aiw_bench" --runs "$runs" --resolutions "${AIW_DEVICE_CHECK_K_RES:-384,512}" --device both --candidates "$k" \
     --json "$out/bench-k$k.json" --markdown "$out/bench-k$k.md" \
     "$here/data/rigged/quaternius-MenFarmer/Farmer.glb" >/dev/null
 done
-"$build/aiw_bench" --compare "$out/bench-k0.json" "$out/bench-k8.json" --markdown "$out/bench-k.md" >/dev/null
+"$build/aiw_bench" --compare "$out/bench-k0.json" "$out/bench-kauto.json" --markdown "$out/bench-k.md" >/dev/null
 cat "$out/bench.md" "$out/bench-aiw.md" "$out/bench-k.md"
 echo "device_check: done in $(( $(date +%s) - start )) s; results in $out"
