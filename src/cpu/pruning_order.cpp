@@ -8,8 +8,10 @@
 namespace aiw {
 namespace {
 
-constexpr size_t kSampleVoxels = 4096;  // voxels the order is estimated on
-constexpr size_t kSourcePoints = 16;    // source voxels per bone the straight-line distance is taken to
+constexpr size_t kSampleVoxels = 4096;   // voxels the order is estimated on, for up to kFullSampleBones bones
+constexpr size_t kFullSampleBones = 64;  // beyond, fewer samples: the greedy's work (bones^2 x samples) stays
+                                         // linear in the bone count (a 500-bone rig: 524 samples)
+constexpr size_t kSourcePoints = 16;     // source voxels per bone the straight-line distance is taken to
 
 // Per bone of `group`, at most kSourcePoints of its source voxels' coordinates, spread over its list.
 std::vector<std::vector<glm::vec3>> source_points(const DistanceProblem& p, const std::vector<uint32_t>& group) {
@@ -22,12 +24,14 @@ std::vector<std::vector<glm::vec3>> source_points(const DistanceProblem& p, cons
   return out;
 }
 
-// [bone][sample]: straight-line distance (voxels) from each of about kSampleVoxels voxels, evenly strided over
-// the compact numbering (brick by brick, so spread over the body), to the nearest of the bone's source points
-// (unused for a bone without sources).
+// [bone][sample]: straight-line distance (voxels) from each of about kSampleVoxels voxels (fewer for many bones),
+// evenly strided over the compact numbering (brick by brick, so spread over the body), to the nearest of the bone's
+// source points (unused for a bone without sources).
 std::vector<std::vector<float>> sample_distances(const TraversalGraph& g,
                                                  const std::vector<std::vector<glm::vec3>>& points) {
-  const size_t step = std::max<size_t>(1, g.size() / kSampleVoxels);
+  const size_t wanted =
+      std::max<size_t>(256, kSampleVoxels * kFullSampleBones / std::max(points.size(), kFullSampleBones));
+  const size_t step = std::max<size_t>(1, g.size() / wanted);
   std::vector<glm::vec3> samples;
   for (size_t v = 0; v < g.size(); v += step) samples.push_back(glm::vec3(g.coord_of(uint32_t(v))));
   std::vector<std::vector<float>> out(points.size(), std::vector<float>(samples.size(), 0.0f));
