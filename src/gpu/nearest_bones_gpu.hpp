@@ -7,11 +7,11 @@
 // shaders/nearest_bones_merge.comp adds their fields to the rows and records the distance of each voxel's
 // K-th best label; the next groups' relaxation (shaders/anatomic_distance_relax.comp with PRUNE) does not
 // lower a voxel to a value above it (a value equal to it passes: that prunes a little less than the CPU's
-// (distance, bone) test and keeps the labels the same). Every value is the length of a real path, and a bone among a
-// voxel's K nearest is among the K nearest of every voxel on its shortest path there, so that path is never pruned and
-// the bone arrives with its exact distance (src/cpu/nearest_bones_pruned.hpp); the rows end as the K smallest (D_b(v),
-// b), whatever order the device ran the updates in. Metric groups do not prune each other; their K best are merged per
-// voxel on the host (merge_nearest_groups).
+// (distance, bone) test and keeps the labels the same). Every value is the length of a real path, and a
+// bone among a voxel's K nearest is among the K nearest of every voxel on its shortest path there, so that
+// path is never pruned and the bone arrives with its exact distance (src/cpu/nearest_bones_pruned.hpp); the
+// rows end as the K smallest (D_b(v), b), whatever order the device ran the updates in. Metric groups do not
+// prune each other; their K best are merged per voxel on the host (merge_nearest_groups).
 //
 // The label rows of all voxels need not fit one storage-buffer binding (lavapipe: 128 MiB, about 4 M traversable
 // voxels at K = 8): the merge and the read-out bind them one chunk of voxels at a time.
