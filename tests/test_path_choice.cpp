@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/error.hpp"
+#include "io/anatomy_manifest.hpp"
 #include "io/gltf_io.hpp"
 #include "pipeline/bind.hpp"
 #include "pipeline/path_choice.hpp"
@@ -26,8 +27,10 @@ TEST_CASE("path choice: no device is the CPU, and forced or an option that needs
   CHECK_FALSE(choose_path(cesium(), 256, nullptr, true).gpu);
 }
 
-TEST_CASE("path choice: on a CPU Vulkan device auto takes the CPU below the crossover and the device past it",
-          "[path][gpu]") {
+TEST_CASE(
+    "path choice: on a CPU Vulkan device auto takes the CPU for the K nearest bones and for anatomy, and for every "
+    "bone's field below the crossover",
+    "[path][gpu]") {
   VulkanContext* ctx = test::gpu_test_context();
   if (!ctx) return;
   REQUIRE(ctx->info().type == "CPU");  // the tests' device is lavapipe
@@ -35,30 +38,50 @@ TEST_CASE("path choice: on a CPU Vulkan device auto takes the CPU below the cros
   CHECK_FALSE(small.gpu);
   CHECK(small.reason.find("crossover") != std::string::npos);
   CHECK(small.reason.find("--device gpu forces it") != std::string::npos);
-  const PathChoice large = choose_path(cesium(), 2048, ctx, false);  // far past 10 M voxels
+  // every bone's field: the CPU up to the crossover (CesiumMan at 560: 28.0 M voxels, at 600: 34.4 M)
+  const PathChoice below = choose_path(cesium(), 560, ctx, false);
+  INFO(below.reason);
+  CHECK_FALSE(below.gpu);
+  CHECK(below.reason.find("32.0 M for every bone's field") != std::string::npos);
+  const PathChoice large = choose_path(cesium(), 600, ctx, false);
   CHECK(large.gpu);
   CHECK(choose_path(cesium(), 64, ctx, true).gpu);  // --device gpu / --verify
   const PathChoice cpu_only = choose_path(cesium(), 2048, ctx, false, "an option runs on the CPU only");
   CHECK_FALSE(cpu_only.gpu);
   CHECK(cpu_only.reason.find("an option runs on the CPU only") != std::string::npos);
-  // the heat weights from the K nearest bones: the CPU up to the larger crossover (CesiumMan at 420: 11.8 M voxels)
-  CHECK(choose_path(cesium(), 420, ctx, false).gpu);
-  const PathChoice nearest = choose_path(cesium(), 420, ctx, false, {}, kLavapipeCrossoverVoxelsNearest);
-  INFO(nearest.reason);
-  CHECK_FALSE(nearest.gpu);
-  CHECK(nearest.reason.find("16.0 M for the K nearest bones") != std::string::npos);
-  CHECK(choose_path(cesium(), 512, ctx, false, {}, kLavapipeCrossoverVoxelsNearest).gpu);  // 22 M voxels
-  // and a bind takes that crossover when its heat weights use the K nearest (CesiumMan: 19 joints, K = 4)
+  // the K nearest bones and anatomy: the CPU at any size
+  for (const LavapipeCrossover& c : {kLavapipeNearest, kLavapipeAnatomy}) {
+    const PathChoice never = choose_path(cesium(), 2048, ctx, false, {}, c);
+    INFO(never.reason);
+    CHECK_FALSE(never.gpu);
+    CHECK(never.reason.find(std::string("faster for ") + c.what + " on every grid measured") != std::string::npos);
+    CHECK(choose_path(cesium(), 2048, ctx, true, {}, c).gpu);
+  }
+  // and a bind takes the crossover of what it solves: CesiumMan's 19 joints, heat weights: K = 4
   BindOptions opt;
   opt.resolution = 48;
   opt.gpu = ctx;
   opt.auto_path = true;
   Progress quiet(false);
   const BindResult heat = bind(cesium(), nullptr, opt, quiet);
+  CHECK_FALSE(heat.on_device);
   CHECK_THAT(heat.report["path"]["reason"].get<std::string>(), Catch::Contains("for the K nearest bones"));
-  opt.weights.method = WeightMethod::Eq2;
+  opt.weights.method = WeightMethod::Eq2;  // Eq. 2 below 56 bones: every bone's field
   const BindResult eq2 = bind(cesium(), nullptr, opt, quiet);
-  CHECK_THAT(eq2.report["path"]["reason"].get<std::string>(), !Catch::Contains("for the K nearest bones"));
+  CHECK_THAT(eq2.report["path"]["reason"].get<std::string>(), Catch::Contains("for every bone's field"));
+  opt.candidates = 8;  // Eq. 2 from the 8 nearest
+  const BindResult eq2k = bind(cesium(), nullptr, opt, quiet);
+  CHECK_THAT(eq2k.report["path"]["reason"].get<std::string>(), Catch::Contains("for the K nearest bones"));
+  const std::string ex = std::string(AIW_SOURCE_DIR) + "/examples/shoulder/";
+  const GltfDocument shoulder = load_gltf(ex + "shoulder.glb");
+  const Anatomy anatomy = load_anatomy(ex + "shoulder.anatomy.json", shoulder);
+  BindOptions aiw;
+  aiw.resolution = 32;
+  aiw.gpu = ctx;
+  aiw.auto_path = true;
+  const BindResult with_anatomy = bind(shoulder, &anatomy, aiw, quiet);
+  CHECK_FALSE(with_anatomy.on_device);
+  CHECK_THAT(with_anatomy.report["path"]["reason"].get<std::string>(), Catch::Contains("for a bind with anatomy"));
 }
 
 TEST_CASE("candidates: K at least the bone count binds exactly like every bone, and K below 4 influences is refused",

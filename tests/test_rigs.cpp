@@ -384,12 +384,12 @@ TEST_CASE("rigs: --device auto sizes the grid of skins bound together, not of an
   VulkanContext* ctx = test::gpu_test_context();
   if (!ctx) return;
   REQUIRE(ctx->info().type == "CPU");  // the tests' device is lavapipe
-  // at 384 the helmet's own box would be a grid of 24 M voxels (past the 10 Mi crossover); bound together with
-  // the body, on the body's grid, it is 5 M: the CPU reference
+  // at 640 the helmet's own box would be a grid of 111 M voxels (past every bone's 32 Mi crossover); bound
+  // together with the body, on the body's grid, it is 23 M: the CPU reference
   test::TempDir dir("aiw-rigs");
   helmet_character().write(dir / "helmet.gltf");
   const GltfDocument helmet = load_gltf((dir / "helmet.gltf").string());
-  const PathChoice path = choose_path(helmet, 384, ctx, false);
+  const PathChoice path = choose_path(helmet, 640, ctx, false);
   CHECK_FALSE(path.gpu);
-  CHECK_THAT(path.reason, Catch::Contains("the grid has 5.2 M voxels"));
+  CHECK_THAT(path.reason, Catch::Contains("the grid has 22.9 M voxels"));
 }

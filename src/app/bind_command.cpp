@@ -102,8 +102,8 @@ void add_bind_command(CLI::App& app, BindCommand& cmd) {
       ->check(CLI::Range(1.0, 64.0));
   b->add_option("--device", cmd.device,
                 "where the heavy stages run: auto (the faster path: a GPU when there is one; with only a CPU Vulkan "
-                "device such as "
-                "lavapipe, the CPU reference below the measured crossover grid size), gpu, or cpu (the reference)")
+                "device such as lavapipe, the CPU reference, but for every bone's field on a grid past the measured "
+                "crossover), gpu, or cpu (the reference)")
       ->default_val("auto")
       ->check(CLI::IsMember({"auto", "gpu", "cpu"}));
   b->add_flag("--verify", cmd.verify,

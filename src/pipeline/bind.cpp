@@ -23,13 +23,14 @@ int labels_k(const SkinGroup& group, const BindOptions& opt) {
       .k;
 }
 
-// The crossover of --device auto on lavapipe (path_choice.hpp): the K-nearest one when the heat weights of
-// some group of skins will be solved from the K nearest bones (labels_k, as the bind decides it).
-int64_t lavapipe_crossover(const GltfDocument& doc, const BindOptions& opt) {
-  if (opt.weights.method != WeightMethod::Heat) return kLavapipeCrossoverVoxels;
+// Which crossover of --device auto on lavapipe applies (path_choice.hpp): anatomy's; the K nearest one when the
+// distances of some group of skins will be solved for the K nearest bones only (labels_k, as the bind decides it);
+// else every bone's field.
+LavapipeCrossover lavapipe_crossover(const GltfDocument& doc, const Anatomy* anatomy, const BindOptions& opt) {
+  if (anatomy) return kLavapipeAnatomy;
   for (const SkinGroup& group : group_skins(doc))
-    if (labels_k(group, opt) > 0) return kLavapipeCrossoverVoxelsNearest;
-  return kLavapipeCrossoverVoxels;
+    if (labels_k(group, opt) > 0) return kLavapipeNearest;
+  return kLavapipeEveryBone;
 }
 
 std::string grid_size(const GridSpec& g) {
@@ -125,8 +126,8 @@ BindResult bind(const GltfDocument& doc, const Anatomy* anatomy, const BindOptio
                                " must be auto, 0 (every bone) or at least --max-influences (" +
                                std::to_string(opt.weights.max_influences) + ")");
   const int threads = opt.threads > 0 ? opt.threads : std::max(1, int(std::thread::hardware_concurrency()));
-  const PathChoice path =
-      choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify, {}, lavapipe_crossover(doc, opt));
+  const PathChoice path = choose_path(doc, opt.resolution, opt.gpu, !opt.auto_path || opt.verify, {},
+                                      lavapipe_crossover(doc, anatomy, opt));
   progress.note("path: " + path.reason);
   const std::unique_ptr<Backend> backend = make_backend(path.gpu ? opt.gpu : nullptr, opt.verify, threads);
   BindResult result;

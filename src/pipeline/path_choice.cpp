@@ -38,21 +38,25 @@ std::string mvoxels(int64_t n) {
 }  // namespace
 
 PathChoice choose_path(const GltfDocument& doc, int resolution, const VulkanContext* device, bool forced,
-                       const std::string& cpu_only, int64_t crossover) {
+                       const std::string& cpu_only, LavapipeCrossover crossover) {
   if (!device) return {false, "CPU reference (no Vulkan device, or --device cpu)"};
   const DeviceInfo& info = device->info();
   const std::string name = info.name + " (" + info.type + ")";
   if (forced) return {true, "Vulkan device " + name + " (--device gpu or --verify)"};
   if (!cpu_only.empty()) return {false, "CPU reference: " + cpu_only};
   if (info.type != "CPU") return {true, "Vulkan device " + name + ": a GPU"};
+  const std::string cpu = "CPU reference: the only Vulkan device, " + name + ", runs on the CPU";
+  const std::string force = "; --device gpu forces it";
+  const std::string what = std::string(" for ") + crossover.what;
+  if (crossover.voxels == LavapipeCrossover::kNever)
+    return {false, cpu + ", and the CPU reference was faster" + what +
+                       " on every grid measured (benchmarks/RESULTS.md)" + force};
   const int64_t voxels = largest_grid_voxels(doc, resolution);
-  const std::string figures =
-      "the grid has " + mvoxels(voxels) + " voxels, the crossover measured on lavapipe is " + mvoxels(crossover) +
-      (crossover == kLavapipeCrossoverVoxelsNearest ? " for the K nearest bones" : "") + " (benchmarks/RESULTS.md)";
-  if (voxels >= crossover)
+  const std::string figures = "the grid has " + mvoxels(voxels) + " voxels, the crossover measured on lavapipe is " +
+                              mvoxels(crossover.voxels) + what + " (benchmarks/RESULTS.md)";
+  if (voxels >= crossover.voxels)
     return {true, "Vulkan device " + name + ", a CPU device: " + figures + "; --device cpu forces the CPU"};
-  return {false, "CPU reference: the only Vulkan device, " + name + ", runs on the CPU and " + figures +
-                     "; --device gpu forces it"};
+  return {false, cpu + " and " + figures + force};
 }
 
 }  // namespace aiw
