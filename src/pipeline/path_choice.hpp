@@ -5,7 +5,7 @@
 //   - auto with a discrete, integrated or virtual GPU: the device;
 //   - auto with only a CPU Vulkan device (lavapipe, VK_PHYSICAL_DEVICE_TYPE_CPU): the device runs the
 //     shaders on the same cores as the CPU reference, and its voxelizers (the skin's and the anatomy's) take
-//     3-6x the CPU's time there, so the device wins only where the relaxation saves more than that in the
+//     2.4-7x the CPU's time there, so the device wins only where the relaxation saves more than that in the
 //     distance stage: on large grids where every bone's whole field is solved. The CPU reference for the
 //     K nearest bones (the heat weights from 16 bones: the pruned Dijkstra gains more from K than the
 //     relaxation) and for binds with anatomy (the muscles and bones voxelized too) at every size; for every
