@@ -7,8 +7,9 @@
 // next groups' pruning (the register path writes it only when the row changed; it starts as the empty
 // row's). Each field's value read is set back to FAR, so that the next group starts from fields at their
 // start without making them anew (the listed voxels are every traversable voxel any bone of the group
-// wrote; the others never left their start). The host binds the rows one chunk of voxels at a time (so they need not fit one
-// binding) and lists each chunk's voxels apart: v - pc.first is the voxel's row within the chunk.
+// wrote; the others never left their start). The host binds the rows one chunk of voxels at a time (so
+// they need not fit one binding) and lists each chunk's voxels apart: v - pc.first is the voxel's row
+// within the chunk.
 //
 // With ROW (a specialization constant: K when it is at most ROW_MAX, else 0) the row is kept in
 // registers and each offer is inserted by an unrolled pass of compare-and-swap steps, the same sorted
